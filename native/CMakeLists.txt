@@ -1,0 +1,41 @@
+# --- poise_core: BVH, rig, kinematics, retargeting. Never links LibTorch. ---
+add_library(poise_core STATIC
+  src/bvh_reader.cpp
+  src/bvh_writer.cpp
+  src/rig.cpp
+  src/rotation.cpp
+  src/kinematics.cpp
+  src/center_of_mass.cpp
+  src/joint_map.cpp
+  src/joint_name.cpp
+  src/source_skeleton.cpp
+  src/units.cpp
+  src/retarget.cpp
+  src/resample.cpp
+  src/rig_bvh.cpp
+)
+target_include_directories(poise_core PUBLIC include PRIVATE src)
+target_link_libraries(poise_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(poise_core PRIVATE -Wall -Wextra)
+
+# --- the `poise` command line ---
+add_executable(poise
+  cli/main.cpp
+  cli/command_inspect.cpp
+  cli/command_retarget.cpp
+  cli/command_com.cpp
+  cli/command_fidelity.cpp
+)
+target_include_directories(poise PRIVATE cli)
+target_link_libraries(poise PRIVATE poise_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS poise RUNTIME DESTINATION bin)
+
+add_executable(poise_bench_bvh bench/bench_bvh_parse.cpp)
+target_link_libraries(poise_bench_bvh PRIVATE poise_core)
+
+if(POISE_WITH_TESTS)
+  add_subdirectory(tests)
+endif()
+if(POISE_WITH_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,33 @@
+// Forward kinematics on the rig.
+//
+// Global rotation G[j] = G[parent] * local[j] (Hips: local[Hips]);
+// joint position  p[j] = p[parent] + G[parent] * offsets[j]
+//                 (Hips: p = root_position);
+// tail position   t[j] = p[j] + G[j] * TailOffset(j).
+// All in metres, Blender world (Z up).
+//
+// The iterative version is a single forward loop because RigParent(j) < j for
+// every joint (checked by the rig tests). ForwardKinematicsRecursive walks the
+// tree from the root and is kept as the independent test oracle.
+#pragma once
+
+#include <array>
+
+#include "poise/rig.h"
+
+namespace poise {
+
+struct RigGlobalPose {
+  std::array<Eigen::Quaterniond, kRigJointCount> rotations;  // joint -> world
+  std::array<Eigen::Vector3d, kRigJointCount> joint_positions;
+  std::array<Eigen::Vector3d, kRigJointCount> tail_positions;
+};
+
+// Writes the world rotations and positions of `pose` into `out`.
+void ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose, RigGlobalPose* out);
+RigGlobalPose ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose);
+
+// Same result, computed by recursion over the children of each joint.
+RigGlobalPose ForwardKinematicsRecursive(const RigSkeleton& skeleton, const RigPose& pose);
+
+}  // namespace poise

@@ -1,0 +1,53 @@
+#include "poise/kinematics.h"
+
+namespace poise {
+
+void ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose, RigGlobalPose* out) {
+  for (int j = 0; j < kRigJointCount; ++j) {
+    const int parent = RigParent(j);
+    if (parent < 0) {
+      out->rotations[j] = pose.local_rotations[j];
+      out->joint_positions[j] = pose.root_position;
+    } else {
+      // parent < j, so the parent's globals are already final.
+      out->rotations[j] = out->rotations[parent] * pose.local_rotations[j];
+      out->joint_positions[j] =
+          out->joint_positions[parent] + out->rotations[parent] * skeleton.offsets[j];
+    }
+  }
+  for (int j = 0; j < kRigJointCount; ++j) {
+    out->tail_positions[j] = out->joint_positions[j] + out->rotations[j] * skeleton.TailOffset(j);
+  }
+}
+
+RigGlobalPose ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose) {
+  RigGlobalPose out;
+  ForwardKinematics(skeleton, pose, &out);
+  return out;
+}
+
+namespace {
+
+void Visit(const RigSkeleton& skeleton, const RigPose& pose, int joint,
+           const Eigen::Quaterniond& parent_rotation, const Eigen::Vector3d& position,
+           RigGlobalPose* out) {
+  const Eigen::Quaterniond rotation = parent_rotation * pose.local_rotations[joint];
+  out->rotations[joint] = rotation;
+  out->joint_positions[joint] = position;
+  out->tail_positions[joint] = position + rotation * skeleton.TailOffset(joint);
+  for (int child = 0; child < kRigJointCount; ++child) {
+    if (RigParent(child) == joint) {
+      Visit(skeleton, pose, child, rotation, position + rotation * skeleton.offsets[child], out);
+    }
+  }
+}
+
+}  // namespace
+
+RigGlobalPose ForwardKinematicsRecursive(const RigSkeleton& skeleton, const RigPose& pose) {
+  RigGlobalPose out;
+  Visit(skeleton, pose, kHips, Eigen::Quaterniond::Identity(), pose.root_position, &out);
+  return out;
+}
+
+}  // namespace poise
