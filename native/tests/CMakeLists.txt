@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+# Where tests find the committed fixtures, and the optional large corpus.
+set(POISE_FIXTURES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+get_filename_component(POISE_SHARED_MOCAP ${PROJECT_SOURCE_DIR}/../shared/mocap ABSOLUTE)
+
+function(poise_core_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE poise_core GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/native/src)
+  target_compile_definitions(${name} PRIVATE
+    POISE_FIXTURES_DIR="${POISE_FIXTURES_DIR}"
+    POISE_SHARED_MOCAP="${POISE_SHARED_MOCAP}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+poise_core_test(bvh_test bvh_reader_test.cpp bvh_writer_test.cpp bvh_corpus_test.cpp)
