@@ -13,6 +13,9 @@ add_library(poise_core STATIC
   src/retarget.cpp
   src/resample.cpp
   src/rig_bvh.cpp
+  src/clip_ops.cpp
+  src/motion_metrics.cpp
+  src/leg_ik.cpp
 )
 target_include_directories(poise_core PUBLIC include PRIVATE src)
 target_link_libraries(poise_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
@@ -28,6 +31,19 @@ add_executable(poise
 )
 target_include_directories(poise PRIVATE cli)
 target_link_libraries(poise PRIVATE poise_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(POISE_WITH_TORCH)
+  add_subdirectory(learn)
+  target_sources(poise PRIVATE
+    cli/command_train.cpp
+    cli/command_generate.cpp
+    cli/command_eval.cpp
+    cli/default_model.cpp
+    cli/com_csv.cpp
+  )
+  target_compile_definitions(poise PRIVATE POISE_WITH_TORCH
+    POISE_SOURCE_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
+  target_link_libraries(poise PRIVATE poise_learn)
+endif()
 install(TARGETS poise RUNTIME DESTINATION bin)
 
 add_executable(poise_bench_bvh bench/bench_bvh_parse.cpp)

@@ -5,13 +5,14 @@
 
 #include "commands.h"
 #include "poise/center_of_mass.h"
+#include "poise/clip_ops.h"
 #include "report_format.h"
 
 namespace poise::cli {
 
 void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
   CLI::App* app = root.add_subcommand(
-      "com", "Write the rig's centre of mass per frame (30 fps) as CSV: frame,x,y,z in metres, Blender axes (Z up)");
+      "com", "Write the rig's centre of mass per frame (30 fps) as CSV: frame,x,y,z in metres, Blender axes (Z up), floor at z = 0");
   struct Args {
     std::string input, output;
     SourceOptions source;
@@ -21,7 +22,11 @@ void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_option("-o,--output", args->output, "CSV file to write")->required();
   args->source.AddTo(app);
   commands->push_back({app, [args] {
-    const RetargetResult result = LoadRigClip(args->input, args->source.ToRetargetOptions());
+    RetargetResult result = LoadRigClip(args->input, args->source.ToRetargetOptions());
+    // Poise's floor is z = 0: the clip stands on it (its 5th-percentile
+    // lowest foot point), as it does for training and in Blender.
+    const double floor = FloorHeight(result.clip);
+    PutOnFloor(&result.clip);
     const auto track = CenterOfMassTrack(result.clip);
     std::unique_ptr<FILE, int (*)(FILE*)> out(std::fopen(args->output.c_str(), "w"), std::fclose);
     if (!out) throw std::runtime_error(args->output + ": cannot open for writing");
@@ -30,7 +35,8 @@ void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
       std::fprintf(out.get(), "%zu,%.6f,%.6f,%.6f\n", f, track[f].x(), track[f].y(), track[f].z());
     }
     if (std::ferror(out.get())) throw std::runtime_error(args->output + ": write failed");
-    std::cerr << "wrote " << args->output << " (" << track.size() << " frames at 30 fps)\n";
+    std::cerr << "wrote " << args->output << " (" << track.size() << " frames at 30 fps; clip moved "
+              << -floor << " m vertically to stand on z = 0)\n";
   }});
 }
 

@@ -1,0 +1,15 @@
+// Two-bone leg IK on the rig: moves a foot's ankle to a target by rotating
+// UpLeg and Leg in the knee's current plane, keeping the foot's world
+// rotation. Used by foot locking; the COM moves a little with the legs.
+#pragma once
+
+#include "poise/rig.h"
+
+namespace poise {
+
+// `leg` is kLeftUpLeg or kRightUpLeg. Targets out of reach are approached as
+// far as the leg allows (never a straight, locked knee: 0.5% slack).
+void SolveLegIk(const RigSkeleton& skeleton, int upleg, const Eigen::Vector3d& ankle_target,
+                RigPose* pose);
+
+}  // namespace poise

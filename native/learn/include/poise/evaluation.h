@@ -1,0 +1,60 @@
+// Evaluating generation on held-out clips: `poise eval`.
+//
+// For each clip: put it on the floor, extract its COM path, generate from it
+// and compare with the clip, in two settings:
+//   teacher:        the true previous H poses are the history (paper setting 1);
+//   autoregressive: each generated pose feeds the next frame (setting 2),
+//                   starting from the clip's first pose.
+// Methods: Poise models of either preset, and a nearest-neighbour baseline
+// that copies the training frame whose COM trajectory window (COM at
+// t-20..t+20 in the body frame) is closest.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "poise/model.h"
+#include "poise/motion_metrics.h"
+
+namespace poise {
+
+struct ClipScore {
+  std::string path, category, method, setting;
+  int frames = 0;
+  PoseErrors pose;
+  double com_mean_cm = 0, com_max_cm = 0;
+  double skating_cm_s = 0, skating_truth_cm_s = 0;
+  double jerk = 0, jerk_truth = 0;
+  int non_finite_frames = 0;
+  int out_of_distribution_frames = 0;  // some output more than 6 std from the training mean
+};
+
+class NearestNeighbourBaseline;
+
+// Something that turns a COM path into motion (a model or the baseline).
+class Method {
+ public:
+  virtual ~Method() = default;
+  virtual std::string name() const = 0;
+  // truth: the clip on the floor (for its first pose and, when teacher, history).
+  virtual std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
+                                        bool teacher, int* out_non_finite) const = 0;
+  virtual RigSkeleton skeleton(const RigClip& truth) const = 0;
+  // Frames whose prediction lies far outside the training data (0 if unknown).
+  virtual int OutOfDistribution(const std::vector<RigPose>& poses) const { return 0; }
+};
+
+std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name);
+// Builds the baseline's table from the clips (every second frame).
+std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string>& training_files);
+
+// Scores one clip with one method in one setting.
+ClipScore ScoreClip(const Method& method, const std::string& path, bool teacher);
+
+// Markdown tables (per category and overall, per method and setting).
+std::string ScoreTables(const std::vector<ClipScore>& scores);
+// JSON text of every score.
+std::string ScoresJson(const std::vector<ClipScore>& scores);
+
+}  // namespace poise

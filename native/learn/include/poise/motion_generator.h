@@ -1,0 +1,88 @@
+// Generating rig motion from a centre-of-mass path, one frame at a time.
+//
+// A MotionGenerator holds a model and a history of the last H generated
+// poses (H = Model::history()). Each Step() takes the COM at the new frame
+// (metres, Blender world, Z up, 30 fps), predicts the pose at that frame from
+// the history and the COM, appends it to the history and returns it:
+// generation is autoregressive, which is what an interactive tool needs.
+// Teacher forcing (the paper's setting 1) is Reset() with the true history
+// before every Step().
+//
+// Guarantees: the returned pose is always finite (a non-finite prediction is
+// replaced by the previous pose and counted in stats()); COM inputs that jump
+// by more than Options::max_com_speed are clamped along their direction (the
+// paper's proposed fix for abrupt input), also counted.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "poise/model.h"
+#include "poise/rig.h"
+
+namespace poise {
+
+struct GeneratorOptions {
+  // Largest COM speed accepted, m/s; faster jumps are clamped (direction kept).
+  double max_com_speed = 8.0;
+  // Pin a foot where it lands while the model says it is in contact, with a
+  // two-bone leg IK (only models that predict contacts).
+  bool foot_locking = true;
+};
+
+struct GeneratorStats {
+  int frames = 0;
+  int clamped_com_frames = 0;
+  int non_finite_frames = 0;
+};
+
+class MotionGenerator {
+ public:
+  explicit MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options = {});
+
+  // History of H copies of the model's standing pose, placed so that its COM
+  // is under `com` (x, y of `com`; the standing height of the model).
+  void ResetStanding(const Eigen::Vector3d& com, double heading_radians = 0.0);
+  // History from real poses (any count >= 1: shorter histories are padded by
+  // repeating the first pose). Poses are on the model's rig skeleton.
+  void Reset(const std::vector<RigPose>& history);
+
+  // Predicts the pose at the next frame. `com_path` is the whole known COM path
+  // and `frame` the index of the frame to generate in it (the model may look at
+  // a few future samples, clamped to the end of the path).
+  const RigPose& Step(const std::vector<Eigen::Vector3d>& com_path, int frame);
+
+  const RigPose& pose() const;
+  const std::vector<RigPose>& history() const { return history_; }
+  const GeneratorStats& stats() const { return stats_; }
+  const Model& model() const { return *model_; }
+  // Contact probability of the left and right foot at the last step (0 when
+  // the model predicts none).
+  Eigen::Vector2d contacts() const { return contacts_; }
+
+ private:
+  std::shared_ptr<const Model> model_;
+  GeneratorOptions options_;
+  std::vector<RigPose> history_;
+  std::vector<Eigen::Vector3d> com_history_;
+  GeneratorStats stats_;
+  Eigen::Vector2d contacts_{0, 0};
+  // Foot locking state.
+  std::array<bool, 2> locked_{false, false};
+  std::array<Eigen::Vector3d, 2> lock_position_;
+};
+
+// Generates one pose per COM sample. `seed` (may be empty) is the starting
+// history; without it the motion starts standing under com_path[0].
+// `progress(done, total)` is called now and then; returning false cancels
+// (the function then throws std::runtime_error("cancelled")).
+std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
+                                    const std::vector<Eigen::Vector3d>& com_path,
+                                    const std::vector<RigPose>& seed,
+                                    const GeneratorOptions& options = {},
+                                    const std::function<bool(int, int)>& progress = {},
+                                    GeneratorStats* out_stats = nullptr);
+
+}  // namespace poise

@@ -1,0 +1,40 @@
+// Training a model with LibTorch on the CPU.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "poise/model.h"
+
+namespace poise {
+
+struct TrainingOptions {
+  std::vector<std::string> folders;  // BVH folders (any supported skeleton)
+  std::string output;                // model file; OUTPUT.ckpt holds the resumable state
+  std::string preset = "poise";
+  int epochs = 0;                    // 0: the preset's default
+  int threads = 2;
+  unsigned seed = 1;
+  int history = 90;
+  int batch_size = 256;
+  // Upper bound on samples drawn per epoch (0: all); keeps an epoch short.
+  long samples_per_epoch = 0;
+  bool resume = false;
+  bool quiet = false;                // no progress bar
+};
+
+struct TrainingResult {
+  std::shared_ptr<Model> model;
+  double final_train_loss = 0;
+  double final_validation_loss = 0;
+  double seconds = 0;
+  std::vector<std::string> validation_clips;
+};
+
+// Trains and writes the model (after every epoch, so an interrupted run keeps
+// its last epoch; with resume, continues from OUTPUT.ckpt). Deterministic for
+// a given seed and thread count. Throws std::runtime_error with a reason.
+TrainingResult Train(const TrainingOptions& options);
+
+}  // namespace poise

@@ -1,0 +1,211 @@
+#include "dataset.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "poise/center_of_mass.h"
+#include "poise/clip_ops.h"
+#include "poise/kinematics.h"
+#include "poise/retarget.h"
+
+namespace poise {
+namespace {
+
+constexpr double kContactHeight = 0.04;  // m above the floor
+constexpr double kContactSpeed = 0.5;    // m/s
+
+}  // namespace
+
+long DataSet::train_frames() const {
+  long n = 0;
+  for (const auto& c : train) n += c.clip.frame_count();
+  return n;
+}
+
+long DataSet::validation_frames() const {
+  long n = 0;
+  for (const auto& c : validation) n += c.clip.frame_count();
+  return n;
+}
+
+std::vector<std::string> FindClipFiles(const std::vector<std::string>& folders) {
+  std::vector<std::string> files;
+  for (const std::string& folder : folders) {
+    if (std::filesystem::is_regular_file(folder)) {
+      files.push_back(folder);
+      continue;
+    }
+    if (!std::filesystem::is_directory(folder)) {
+      throw std::runtime_error(folder + ": no such file or folder");
+    }
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+      std::string ext = entry.path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      if (entry.is_regular_file() && ext == ".bvh") files.push_back(entry.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string CategoryOf(const std::string& path) {
+  namespace fs = std::filesystem;
+  static std::map<std::string, std::map<std::string, std::string>> cache;
+  for (fs::path dir = fs::absolute(path).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+    const fs::path manifest = dir / "manifest.csv";
+    if (fs::exists(manifest)) {
+      auto& table = cache[manifest.string()];
+      if (table.empty()) {
+        std::ifstream in(manifest);
+        std::string line;
+        while (std::getline(in, line)) {
+          const size_t a = line.find(','), b = line.find(',', a + 1);
+          if (a != std::string::npos && b != std::string::npos) {
+            table[line.substr(0, a)] = line.substr(a + 1, b - a - 1);
+          }
+        }
+      }
+      const std::string relative = fs::relative(fs::absolute(path), dir).string();
+      const auto it = table.find(relative);
+      return it == table.end() ? "uncategorised" : it->second;
+    }
+    if (dir == dir.root_path()) break;
+  }
+  return "uncategorised";
+}
+
+std::vector<std::array<float, 2>> FootContacts(const RigClip& clip) {
+  std::vector<std::array<float, 2>> contacts(clip.poses.size(), {0.f, 0.f});
+  std::vector<RigGlobalPose> g(clip.poses.size());
+  for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(clip.skeleton, clip.poses[f], &g[f]);
+  for (size_t f = 0; f < g.size(); ++f) {
+    const size_t prev = f > 0 ? f - 1 : f, next = f + 1 < g.size() ? f + 1 : f;
+    for (int side = 0; side < 2; ++side) {
+      const int foot = side == 0 ? kLeftFoot : kRightFoot;
+      bool planted = false;
+      for (bool tail : {false, true}) {
+        auto at = [&](size_t i) { return tail ? g[i].tail_positions[foot] : g[i].joint_positions[foot]; };
+        const Eigen::Vector3d p = at(f);
+        const Eigen::Vector3d v = (at(next) - at(prev)) * (RigClip::kFps / std::max<size_t>(1, next - prev));
+        if (p.z() < kContactHeight && std::hypot(v.x(), v.y()) < kContactSpeed) planted = true;
+      }
+      contacts[f][side] = planted ? 1.f : 0.f;
+    }
+  }
+  return contacts;
+}
+
+void PrepareDataClip(const FeatureLayout& layout, DataClip* c) {
+  c->com = CenterOfMassTrack(c->clip);
+  c->contacts = FootContacts(c->clip);
+  const int n = c->clip.frame_count(), p = layout.pose_size();
+  c->world_features.assign(static_cast<size_t>(n) * p, 0.f);
+  c->hips_world.resize(n);
+  for (int f = 0; f < n; ++f) {
+    EncodePose(layout, c->clip.poses[f], BodyFrame{}, &c->world_features[static_cast<size_t>(f) * p]);
+    c->hips_world[f] = c->clip.poses[f].local_rotations[kHips];
+  }
+}
+
+DataClip LoadDataClip(const std::string& path, const FeatureLayout& layout) {
+  DataClip c;
+  c.path = path;
+  c.category = CategoryOf(path);
+  c.clip = LoadRigClip(path).clip;
+  PutOnFloor(&c.clip);
+  PrepareDataClip(layout, &c);
+  return c;
+}
+
+DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptions& options,
+                     const std::function<void(const std::string&)>& log) {
+  const std::vector<std::string> files = FindClipFiles(folders);
+  if (files.empty()) throw std::runtime_error("no .bvh files found in the given folders");
+  // Split by clip, per category, reproducibly.
+  std::map<std::string, std::vector<std::string>> by_category;
+  for (const std::string& f : files) by_category[CategoryOf(f)].push_back(f);
+  std::mt19937 rng(options.seed);
+  std::vector<std::pair<std::string, bool>> plan;  // file, is_validation
+  for (auto& [category, list] : by_category) {
+    std::shuffle(list.begin(), list.end(), rng);
+    int held = static_cast<int>(std::lround(options.validation_fraction * list.size()));
+    if (held == 0 && list.size() >= 3) held = 1;
+    for (size_t i = 0; i < list.size(); ++i) plan.emplace_back(list[i], static_cast<int>(i) < held);
+  }
+  std::sort(plan.begin(), plan.end());
+  DataSet set;
+  set.layout = options.layout;
+  int done = 0;
+  for (const auto& [file, validation] : plan) {
+    DataClip clip;
+    try {
+      clip = LoadDataClip(file, options.layout);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string(e.what()).find(file) == std::string::npos
+                                   ? file + ": " + e.what()
+                                   : e.what());
+    }
+    if (clip.clip.frame_count() < 2) continue;
+    auto& target = validation ? set.validation : set.train;
+    if (options.mirror && !validation) {
+      DataClip mirrored;
+      mirrored.path = clip.path;
+      mirrored.category = clip.category;
+      mirrored.mirrored = true;
+      mirrored.clip = MirrorClip(clip.clip);
+      PrepareDataClip(options.layout, &mirrored);
+      target.push_back(std::move(mirrored));
+    }
+    target.push_back(std::move(clip));
+    if (log && (++done % 50 == 0 || done == static_cast<int>(plan.size()))) {
+      log("loaded " + std::to_string(done) + "/" + std::to_string(plan.size()) + " clips");
+    }
+  }
+  return set;
+}
+
+namespace {
+
+// Writes frame f's features re-expressed in `frame`: only the root and the
+// Hips depend on the frame, so the stored world features are patched.
+void FeaturesInFrame(const FeatureLayout& layout, const DataClip& c, int f, const BodyFrame& frame,
+                     float* out) {
+  const int p = layout.pose_size();
+  std::copy_n(&c.world_features[static_cast<size_t>(f) * p], p, out);
+  const Eigen::Vector3d root = frame.ToBody(c.clip.poses[f].root_position);
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(frame.yaw, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond hips = yaw.conjugate() * c.hips_world[f];
+  if (layout.preset == Preset::kPaper) {
+    Eigen::AngleAxisd aa(hips.w() < 0 ? Eigen::Quaterniond(-hips.coeffs()) : hips);
+    const Eigen::Vector3d v = aa.axis() * aa.angle();
+    for (int k = 0; k < 3; ++k) {
+      out[k] = static_cast<float>(v[k]);
+      out[45 + k] = static_cast<float>(root[k]);
+    }
+  } else {
+    for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(root[k]);
+    ToSixD(hips.toRotationMatrix(), out + 3);
+  }
+}
+
+}  // namespace
+
+void WriteSample(const FeatureLayout& layout, const DataClip& c, int t, float* history, float* com,
+                 float* target) {
+  const BodyFrame frame = BodyFrameOf(c.clip.poses[std::max(0, t - 1)]);
+  const int p = layout.pose_size(), h = layout.history;
+  for (int k = 0; k < h; ++k) {
+    const int f = std::max(0, t - h + k);  // pad with the first pose
+    FeaturesInFrame(layout, c, f, frame, history + static_cast<size_t>(k) * p);
+  }
+  EncodeCom(layout, c.com, t, frame, com);
+  FeaturesInFrame(layout, c, t, frame, target);
+  if (layout.has_contacts()) {
+    target[p] = c.contacts[t][0];
+    target[p + 1] = c.contacts[t][1];
+  }
+}
+
+}  // namespace poise

@@ -1,0 +1,71 @@
+// The training data set, built automatically from folders of BVH files.
+//
+// Every clip is retargeted onto the rig (30 fps, metres, Z up), put on the
+// floor (its 5th-percentile foot height at z = 0) and, as augmentation,
+// mirrored left/right. Every frame of every clip is a sample: the previous H
+// poses (padded at the start of a clip with its first pose), the COM inputs,
+// and the pose of the frame as the target, all in the body frame of the
+// previous frame (features.h). The split into training and validation clips
+// is by clip, seeded, and spread over the categories of the folder's
+// manifest.csv when there is one.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "pose_features.h"
+
+namespace poise {
+
+struct DataClip {
+  std::string path;      // source file
+  std::string category;  // from manifest.csv, or "uncategorised"
+  bool mirrored = false;
+  RigClip clip;
+  std::vector<Eigen::Vector3d> com;                // per frame, world
+  std::vector<std::array<float, 2>> contacts;      // left, right foot: 1 = planted
+  std::vector<float> world_features;               // per frame, pose_size, in the identity frame
+  std::vector<Eigen::Quaterniond> hips_world;      // per frame
+};
+
+struct DataSetOptions {
+  FeatureLayout layout;
+  unsigned seed = 1;
+  double validation_fraction = 0.15;
+  bool mirror = true;
+};
+
+struct DataSet {
+  FeatureLayout layout;
+  std::vector<DataClip> train, validation;
+  long train_frames() const;
+  long validation_frames() const;
+};
+
+// Clip files (.bvh, recursively) under each folder, sorted.
+std::vector<std::string> FindClipFiles(const std::vector<std::string>& folders);
+// Categories from a manifest.csv beside or above the files ("file,category,...").
+std::string CategoryOf(const std::string& path);
+
+// Loads a clip for training or evaluation: retargeted, on the floor, with
+// COM, contact labels and frame features.
+DataClip LoadDataClip(const std::string& path, const FeatureLayout& layout);
+// Recomputes COM, contacts and features after the clip's poses changed.
+void PrepareDataClip(const FeatureLayout& layout, DataClip* clip);
+
+DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptions& options,
+                     const std::function<void(const std::string&)>& log);
+
+// One sample, written into caller-owned buffers: history [H * pose_size],
+// com [com_size], target [output_size].
+void WriteSample(const FeatureLayout& layout, const DataClip& clip, int t, float* history,
+                 float* com, float* target);
+
+// Contact labels: a foot is planted when its lowest point is within 4 cm of
+// the floor and moves slower than 0.5 m/s.
+std::vector<std::array<float, 2>> FootContacts(const RigClip& clip);
+
+}  // namespace poise

@@ -1,0 +1,242 @@
+#include "poise/evaluation.h"
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "dataset.h"
+#include "model_impl.h"
+#include "poise/center_of_mass.h"
+#include "poise/clip_ops.h"
+#include "poise/motion_generator.h"
+#include "poise/retarget.h"
+
+namespace poise {
+namespace {
+
+// More than this many training standard deviations from the mean is "far
+// outside the training distribution".
+constexpr double kOutOfDistributionSigma = 6.0;
+
+class ModelMethod : public Method {
+ public:
+  ModelMethod(std::shared_ptr<const Model> model, std::string name)
+      : model_(std::move(model)), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  RigSkeleton skeleton(const RigClip&) const override { return model_->skeleton(); }
+
+  std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
+                                bool teacher, int* out_non_finite) const override {
+    GeneratorStats stats;
+    std::vector<RigPose> out;
+    if (teacher) {
+      MotionGenerator generator(model_);
+      const int h = model_->history();
+      for (int f = 0; f < static_cast<int>(com.size()); ++f) {
+        const int begin = std::max(0, f - h), end = std::max(1, f);
+        generator.Reset(std::vector<RigPose>(truth.poses.begin() + begin, truth.poses.begin() + end));
+        out.push_back(generator.Step(com, f));
+      }
+      stats = generator.stats();
+    } else {
+      out = GenerateMotion(model_, com, {truth.poses.front()}, {}, {}, &stats);
+    }
+    *out_non_finite = stats.non_finite_frames;
+    return out;
+  }
+
+  int OutOfDistribution(const std::vector<RigPose>& poses) const override {
+    const ModelImpl& impl = model_->impl();
+    const int p = impl.layout.pose_size();
+    std::vector<float> f(p);
+    const float* mean = impl.norm.out_mean.data_ptr<float>();
+    const float* std = impl.norm.out_std.data_ptr<float>();
+    int count = 0;
+    for (size_t t = 1; t < poses.size(); ++t) {
+      EncodePose(impl.layout, poses[t], BodyFrameOf(poses[t - 1]), f.data());
+      for (int k = 0; k < p; ++k) {
+        if (std::abs(f[k] - mean[k]) > kOutOfDistributionSigma * std[k]) {
+          ++count;
+          break;
+        }
+      }
+    }
+    return count;
+  }
+
+ private:
+  std::shared_ptr<const Model> model_;
+  std::string name_;
+};
+
+// Offsets (frames) of the COM samples that describe a trajectory window.
+const int kWindow[] = {-20, -10, -5, 0, 5, 10, 20};
+constexpr int kWindowSize = 3 * 7;
+
+void ComWindow(const std::vector<Eigen::Vector3d>& com, int t, const BodyFrame& frame, float* out) {
+  const int last = static_cast<int>(com.size()) - 1;
+  for (int k = 0; k < 7; ++k) {
+    const Eigen::Vector3d c = frame.ToBody(com[std::clamp(t + kWindow[k], 0, last)]);
+    for (int a = 0; a < 3; ++a) out[3 * k + a] = static_cast<float>(c[a]);
+  }
+}
+
+}  // namespace
+
+class NearestNeighbourBaseline : public Method {
+ public:
+  explicit NearestNeighbourBaseline(const std::vector<std::string>& files)
+      : layout_(FeatureLayout::For(Preset::kPoise, 90)) {
+    std::vector<float> keys, poses;
+    for (const std::string& file : files) {
+      const DataClip c = LoadDataClip(file, layout_);
+      for (int t = 1; t < c.clip.frame_count(); t += 2) {
+        const BodyFrame frame = BodyFrameOf(c.clip.poses[t - 1]);
+        const size_t k = keys.size(), q = poses.size();
+        keys.resize(k + kWindowSize);
+        poses.resize(q + layout_.pose_size());
+        ComWindow(c.com, t, frame, &keys[k]);
+        EncodePose(layout_, c.clip.poses[t], frame, &poses[q]);
+      }
+      skeletons_.push_back(c.clip.skeleton);
+    }
+    const long n = static_cast<long>(keys.size() / kWindowSize);
+    keys_ = Eigen::Map<Eigen::MatrixXf>(keys.data(), kWindowSize, n);
+    poses_ = Eigen::Map<Eigen::MatrixXf>(poses.data(), layout_.pose_size(), n);
+    key_norms_ = keys_.colwise().squaredNorm();
+  }
+
+  std::string name() const override { return "nearest-neighbour"; }
+  RigSkeleton skeleton(const RigClip& truth) const override { return truth.skeleton; }
+
+  std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
+                                bool teacher, int* out_non_finite) const override {
+    std::vector<RigPose> out;
+    Eigen::VectorXf query(kWindowSize);
+    RigPose previous = truth.poses.front();
+    for (int t = 0; t < static_cast<int>(com.size()); ++t) {
+      const RigPose& reference = teacher ? truth.poses[std::max(0, t - 1)] : previous;
+      const BodyFrame frame = BodyFrameOf(reference);
+      ComWindow(com, t, frame, query.data());
+      // argmin |k - q|^2 = |k|^2 - 2 k.q (|q|^2 is the same for all).
+      Eigen::Index best;
+      (key_norms_.transpose() - 2.0f * keys_.transpose() * query).minCoeff(&best);
+      previous = DecodePose(layout_, poses_.col(best).data(), frame);
+      out.push_back(previous);
+    }
+    *out_non_finite = 0;
+    return out;
+  }
+
+ private:
+  FeatureLayout layout_;
+  Eigen::MatrixXf keys_, poses_;
+  Eigen::VectorXf key_norms_;
+  std::vector<RigSkeleton> skeletons_;
+};
+
+std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name) {
+  return std::make_unique<ModelMethod>(std::move(model), std::move(name));
+}
+
+std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string>& training_files) {
+  return std::make_unique<NearestNeighbourBaseline>(training_files);
+}
+
+ClipScore ScoreClip(const Method& method, const std::string& path, bool teacher) {
+  RigClip truth = LoadRigClip(path).clip;
+  PutOnFloor(&truth);
+  const std::vector<Eigen::Vector3d> com = CenterOfMassTrack(truth);
+  ClipScore s;
+  s.path = path;
+  s.category = CategoryOf(path);
+  s.method = method.name();
+  s.setting = teacher ? "teacher" : "autoregressive";
+  s.frames = truth.frame_count();
+  RigClip generated;
+  generated.skeleton = method.skeleton(truth);
+  generated.poses = method.Generate(truth, com, teacher, &s.non_finite_frames);
+  s.pose = ComparePoses(generated, truth);
+  double mean, max;
+  ComTrackingError(generated, com, &mean, &max);
+  s.com_mean_cm = 100 * mean;
+  s.com_max_cm = 100 * max;
+  s.skating_cm_s = FootSkatingCmPerS(generated);
+  s.skating_truth_cm_s = FootSkatingCmPerS(truth);
+  s.jerk = MeanJerk(generated);
+  s.jerk_truth = MeanJerk(truth);
+  s.out_of_distribution_frames = method.OutOfDistribution(generated.poses);
+  return s;
+}
+
+namespace {
+
+struct Aggregate {
+  int clips = 0;
+  long frames = 0;
+  double angle = 0, position = 0, relative = 0, com_mean = 0, com_max = 0, skate = 0, skate_truth = 0,
+         jerk = 0, jerk_truth = 0;
+  long non_finite = 0, ood = 0;
+  void Add(const ClipScore& s) {
+    const double w = s.frames;
+    ++clips;
+    frames += s.frames;
+    angle += w * s.pose.joint_angle_deg;
+    position += w * s.pose.position_cm;
+    relative += w * s.pose.root_relative_cm;
+    com_mean += w * s.com_mean_cm;
+    com_max = std::max(com_max, s.com_max_cm);
+    skate += w * s.skating_cm_s;
+    skate_truth += w * s.skating_truth_cm_s;
+    jerk += w * s.jerk;
+    jerk_truth += w * s.jerk_truth;
+    non_finite += s.non_finite_frames;
+    ood += s.out_of_distribution_frames;
+  }
+};
+
+}  // namespace
+
+std::string ScoreTables(const std::vector<ClipScore>& scores) {
+  // category -> (setting, method) -> aggregate; "all" holds every clip.
+  std::map<std::string, std::map<std::pair<std::string, std::string>, Aggregate>> table;
+  for (const ClipScore& s : scores) {
+    table[s.category][{s.setting, s.method}].Add(s);
+    table["(all)"][{s.setting, s.method}].Add(s);
+  }
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  out << "| category | setting | method | clips | frames | joint angle (deg) | position (cm) | "
+         "root-relative (cm) | COM mean (cm) | COM max (cm) | foot skate gen / truth (cm/s) | "
+         "jerk gen / truth (m/s^3) | NaN frames | out-of-distribution frames |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [category, rows] : table) {
+    for (const auto& [key, a] : rows) {
+      const double w = std::max<long>(1, a.frames);
+      out << "| " << category << " | " << key.first << " | " << key.second << " | " << a.clips << " | "
+          << a.frames << " | " << a.angle / w << " | " << a.position / w << " | " << a.relative / w
+          << " | " << a.com_mean / w << " | " << a.com_max << " | " << a.skate / w << " / "
+          << a.skate_truth / w << " | " << a.jerk / w << " / " << a.jerk_truth / w << " | "
+          << a.non_finite << " | " << a.ood << " |\n";
+    }
+  }
+  return out.str();
+}
+
+std::string ScoresJson(const std::vector<ClipScore>& scores) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const ClipScore& s : scores) {
+    all.push_back({{"path", s.path}, {"category", s.category}, {"method", s.method},
+                   {"setting", s.setting}, {"frames", s.frames},
+                   {"joint_angle_deg", s.pose.joint_angle_deg}, {"position_cm", s.pose.position_cm},
+                   {"root_relative_cm", s.pose.root_relative_cm}, {"com_mean_cm", s.com_mean_cm},
+                   {"com_max_cm", s.com_max_cm}, {"foot_skating_cm_s", s.skating_cm_s},
+                   {"foot_skating_truth_cm_s", s.skating_truth_cm_s}, {"jerk", s.jerk},
+                   {"jerk_truth", s.jerk_truth}, {"non_finite_frames", s.non_finite_frames},
+                   {"out_of_distribution_frames", s.out_of_distribution_frames}});
+  }
+  return all.dump(1);
+}
+
+}  // namespace poise

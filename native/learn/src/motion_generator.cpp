@@ -1,0 +1,167 @@
+#include "poise/motion_generator.h"
+
+#include <stdexcept>
+
+#include "model_impl.h"
+#include "poise/center_of_mass.h"
+#include "poise/kinematics.h"
+#include "poise/leg_ik.h"
+
+namespace poise {
+namespace {
+
+bool IsFinite(const RigPose& pose) {
+  bool ok = pose.root_position.allFinite();
+  for (const auto& q : pose.local_rotations) ok = ok && q.coeffs().allFinite();
+  return ok;
+}
+
+// A foot unlocks when the model lets go or the lock would overstretch the leg.
+constexpr double kContactOn = 0.6, kContactOff = 0.4;
+
+}  // namespace
+
+MotionGenerator::MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options)
+    : model_(std::move(model)), options_(options) {
+  if (!model_) throw std::invalid_argument("MotionGenerator needs a model");
+  ResetStanding(Eigen::Vector3d(0, 0, 0));
+}
+
+void MotionGenerator::ResetStanding(const Eigen::Vector3d& com, double heading) {
+  RigPose standing = model_->standing_pose();
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()));
+  standing.local_rotations[kHips] = (yaw * standing.local_rotations[kHips]).normalized();
+  standing.root_position = yaw * standing.root_position;
+  // Put the standing COM under the requested one (floor height unchanged).
+  const Eigen::Vector3d offset = com - CenterOfMass(model_->skeleton(), standing);
+  standing.root_position.x() += offset.x();
+  standing.root_position.y() += offset.y();
+  Reset({standing});
+}
+
+void MotionGenerator::Reset(const std::vector<RigPose>& history) {
+  if (history.empty()) throw std::invalid_argument("Reset needs at least one pose");
+  const int h = model_->history();
+  history_.clear();
+  for (int k = 0; k < h - static_cast<int>(history.size()); ++k) history_.push_back(history.front());
+  const size_t first = history.size() > static_cast<size_t>(h) ? history.size() - h : 0;
+  history_.insert(history_.end(), history.begin() + first, history.end());
+  for (const RigPose& p : history_) {
+    if (!IsFinite(p)) throw std::invalid_argument("Reset: the history holds a non-finite pose");
+  }
+  com_history_.clear();
+  com_history_.push_back(CenterOfMass(model_->skeleton(), history_.back()));
+  locked_ = {false, false};
+}
+
+const RigPose& MotionGenerator::pose() const { return history_.back(); }
+
+const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_path, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(com_path.size())) {
+    throw std::out_of_range("Step: frame " + std::to_string(frame) + " is outside the COM path");
+  }
+  ModelImpl& impl = model_->impl();
+  const FeatureLayout& layout = impl.layout;
+  // Sanitise the COM: clamp jumps faster than max_com_speed along their direction.
+  const double max_step = options_.max_com_speed / RigClip::kFps;
+  std::vector<Eigen::Vector3d> path;
+  path.reserve(layout.com_offsets.size());
+  Eigen::Vector3d previous = com_history_.back();
+  bool clamped = false;
+  // Only the samples the network reads are sanitised, from the last COM used.
+  int last_index = frame;
+  for (int offset : layout.com_offsets) last_index = std::max(last_index, frame + offset);
+  last_index = std::min<int>(last_index, static_cast<int>(com_path.size()) - 1);
+  for (int i = frame; i <= last_index; ++i) {
+    Eigen::Vector3d c = com_path[i];
+    if (!c.allFinite()) c = previous;
+    const Eigen::Vector3d step = c - previous;
+    if (step.norm() > max_step) {
+      c = previous + step.normalized() * max_step;
+      if (i == frame) clamped = true;
+    }
+    path.push_back(c);
+    previous = c;
+  }
+  if (clamped) ++stats_.clamped_com_frames;
+
+  const BodyFrame body = BodyFrameOf(history_.back());
+  const int h = layout.history, p = layout.pose_size();
+  torch::Tensor history = torch::empty({1, h, p});
+  float* hp = history.data_ptr<float>();
+  for (int k = 0; k < h; ++k) EncodePose(layout, history_[history_.size() - h + k], body, hp + k * p);
+  torch::Tensor com = torch::empty({1, layout.com_size()});
+  EncodeCom(layout, path, 0, body, com.data_ptr<float>());
+  const torch::Tensor out = impl.Predict(history, com).contiguous();
+  const float* o = out.data_ptr<float>();
+  RigPose pose = DecodePose(layout, o, body);
+  if (layout.has_contacts()) contacts_ = {o[p], o[p + 1]};
+
+  if (options_.foot_locking && layout.has_contacts()) {
+    const RigGlobalPose g = ForwardKinematics(model_->skeleton(), pose);
+    for (int side = 0; side < 2; ++side) {
+      const int upleg = side == 0 ? kLeftUpLeg : kRightUpLeg;
+      const int foot = upleg + 2;
+      if (!locked_[side] && contacts_[side] > kContactOn) {
+        locked_[side] = true;
+        lock_position_[side] = g.joint_positions[foot];
+      } else if (locked_[side] && contacts_[side] < kContactOff) {
+        locked_[side] = false;
+      }
+      if (locked_[side]) {
+        const double reach = model_->skeleton().BoneLength(upleg) + model_->skeleton().BoneLength(upleg + 1);
+        if ((lock_position_[side] - g.joint_positions[upleg]).norm() > reach * 1.02) {
+          locked_[side] = false;  // the body moved on: let the foot go
+          continue;
+        }
+        // Keep the predicted height so the heel can still lift a little.
+        Eigen::Vector3d target = lock_position_[side];
+        target.z() = std::min(target.z(), g.joint_positions[foot].z());
+        SolveLegIk(model_->skeleton(), upleg, target, &pose);
+      }
+    }
+  }
+
+  if (!IsFinite(pose)) {
+    ++stats_.non_finite_frames;
+    pose = history_.back();
+  }
+  history_.erase(history_.begin());
+  history_.push_back(pose);
+  com_history_.push_back(path.front());
+  if (com_history_.size() > 4) com_history_.erase(com_history_.begin());
+  ++stats_.frames;
+  return history_.back();
+}
+
+std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
+                                    const std::vector<Eigen::Vector3d>& com_path,
+                                    const std::vector<RigPose>& seed, const GeneratorOptions& options,
+                                    const std::function<bool(int, int)>& progress,
+                                    GeneratorStats* out_stats) {
+  if (com_path.empty()) throw std::invalid_argument("the COM path is empty");
+  for (size_t f = 0; f < com_path.size(); ++f) {
+    if (!com_path[f].allFinite()) {
+      throw std::invalid_argument("COM sample " + std::to_string(f) + " is not a finite number");
+    }
+  }
+  MotionGenerator generator(model, options);
+  if (seed.empty()) {
+    generator.ResetStanding(com_path.front());
+  } else {
+    generator.Reset(seed);
+  }
+  std::vector<RigPose> out;
+  out.reserve(com_path.size());
+  const int total = static_cast<int>(com_path.size());
+  for (int f = 0; f < total; ++f) {
+    out.push_back(generator.Step(com_path, f));
+    if (progress && (f % 50 == 0 || f + 1 == total) && !progress(f + 1, total)) {
+      throw std::runtime_error("cancelled");
+    }
+  }
+  if (out_stats) *out_stats = generator.stats();
+  return out;
+}
+
+}  // namespace poise

@@ -1,0 +1,136 @@
+#include "pose_features.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace poise {
+
+Eigen::Matrix3d BodyFrame::rotation() const {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+Eigen::Vector3d BodyFrame::ToBody(const Eigen::Vector3d& p) const {
+  return rotation().transpose() * (p - origin);
+}
+
+Eigen::Vector3d BodyFrame::ToWorld(const Eigen::Vector3d& p) const {
+  return rotation() * p + origin;
+}
+
+double HeadingOf(const Eigen::Quaterniond& hips) {
+  const Eigen::Vector3d forward = hips * Eigen::Vector3d(0, -1, 0);
+  // Rz(yaw) * (0, -1, 0) = (sin yaw, -cos yaw, 0).
+  if (std::hypot(forward.x(), forward.y()) < 1e-9) return 0;
+  return std::atan2(forward.x(), -forward.y());
+}
+
+BodyFrame BodyFrameOf(const RigPose& pose) {
+  BodyFrame frame;
+  frame.origin = {pose.root_position.x(), pose.root_position.y(), 0};
+  frame.yaw = HeadingOf(pose.local_rotations[kHips]);
+  return frame;
+}
+
+Preset ParsePreset(const std::string& name) {
+  if (name == "paper") return Preset::kPaper;
+  if (name == "poise") return Preset::kPoise;
+  throw std::invalid_argument("unknown preset '" + name + "': expected paper or poise");
+}
+
+const char* PresetName(Preset preset) { return preset == Preset::kPaper ? "paper" : "poise"; }
+
+FeatureLayout FeatureLayout::For(Preset preset, int history) {
+  FeatureLayout layout;
+  layout.preset = preset;
+  layout.history = history;
+  layout.com_offsets = preset == Preset::kPaper ? std::vector<int>{0} : std::vector<int>{0, 5, 10, 20};
+  return layout;
+}
+
+void ToSixD(const Eigen::Matrix3d& m, float* out) {
+  for (int r = 0; r < 3; ++r) {
+    out[r] = static_cast<float>(m(r, 0));
+    out[3 + r] = static_cast<float>(m(r, 1));
+  }
+}
+
+Eigen::Matrix3d FromSixD(const float* six) {
+  Eigen::Vector3d a(six[0], six[1], six[2]);
+  Eigen::Vector3d b(six[3], six[4], six[5]);
+  Eigen::Vector3d x = a.normalized();
+  if (!x.allFinite()) x = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d y = b - x.dot(b) * x;
+  y = y.norm() > 1e-9 ? y.normalized() : x.unitOrthogonal();
+  Eigen::Matrix3d m;
+  m.col(0) = x;
+  m.col(1) = y;
+  m.col(2) = x.cross(y);
+  return m;
+}
+
+namespace {
+
+void ToAxisAngle(const Eigen::Quaterniond& q, float* out) {
+  const Eigen::AngleAxisd aa(q.w() < 0 ? Eigen::Quaterniond(-q.coeffs()) : q);
+  const Eigen::Vector3d v = aa.axis() * aa.angle();
+  for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(v[k]);
+}
+
+Eigen::Quaterniond FromAxisAngle(const float* v) {
+  const Eigen::Vector3d r(v[0], v[1], v[2]);
+  const double angle = r.norm();
+  if (angle < 1e-12) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle));
+}
+
+}  // namespace
+
+void EncodePose(const FeatureLayout& layout, const RigPose& pose, const BodyFrame& frame, float* out) {
+  const Eigen::Matrix3d to_body = frame.rotation().transpose();
+  const Eigen::Vector3d root = frame.ToBody(pose.root_position);
+  const Eigen::Quaterniond hips(to_body * pose.local_rotations[kHips].toRotationMatrix());
+  if (layout.preset == Preset::kPaper) {
+    ToAxisAngle(hips, out);
+    for (int j = 1; j < kRigJointCount; ++j) ToAxisAngle(pose.local_rotations[j], out + 3 * j);
+    for (int k = 0; k < 3; ++k) out[45 + k] = static_cast<float>(root[k]);
+    return;
+  }
+  for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(root[k]);
+  ToSixD(hips.toRotationMatrix(), out + 3);
+  for (int j = 1; j < kRigJointCount; ++j) {
+    ToSixD(pose.local_rotations[j].toRotationMatrix(), out + 3 + 6 * j);
+  }
+}
+
+RigPose DecodePose(const FeatureLayout& layout, const float* f, const BodyFrame& frame) {
+  RigPose pose;
+  const Eigen::Matrix3d to_world = frame.rotation();
+  Eigen::Vector3d root;
+  Eigen::Matrix3d hips;
+  if (layout.preset == Preset::kPaper) {
+    hips = FromAxisAngle(f).toRotationMatrix();
+    for (int j = 1; j < kRigJointCount; ++j) pose.local_rotations[j] = FromAxisAngle(f + 3 * j);
+    root = {f[45], f[46], f[47]};
+  } else {
+    root = {f[0], f[1], f[2]};
+    hips = FromSixD(f + 3);
+    for (int j = 1; j < kRigJointCount; ++j) {
+      pose.local_rotations[j] = Eigen::Quaterniond(FromSixD(f + 3 + 6 * j)).normalized();
+    }
+  }
+  pose.root_position = frame.ToWorld(root);
+  pose.local_rotations[kHips] = Eigen::Quaterniond(to_world * hips).normalized();
+  return pose;
+}
+
+void EncodeCom(const FeatureLayout& layout, const std::vector<Eigen::Vector3d>& com_path, int t,
+               const BodyFrame& frame, float* out) {
+  const int last = static_cast<int>(com_path.size()) - 1;
+  for (size_t k = 0; k < layout.com_offsets.size(); ++k) {
+    const int i = std::min(last, std::max(0, t + layout.com_offsets[k]));
+    const Eigen::Vector3d c = frame.ToBody(com_path[i]);
+    for (int a = 0; a < 3; ++a) out[3 * k + a] = static_cast<float>(c[a]);
+  }
+}
+
+}  // namespace poise

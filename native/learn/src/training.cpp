@@ -1,0 +1,319 @@
+#include "poise/training.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <random>
+#include <unistd.h>
+
+#include "dataset.h"
+#include "model_impl.h"
+#include "poise/clip_ops.h"
+
+namespace poise {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The preset's network and optimiser settings.
+struct Recipe {
+  PoseNetworkOptions network;
+  int epochs;
+  double learning_rate;
+  bool adam;
+  double history_noise;  // std of noise on the normalised history
+};
+
+Recipe RecipeFor(const FeatureLayout& layout) {
+  Recipe r;
+  r.network.pose_size = layout.pose_size();
+  r.network.history = layout.history;
+  r.network.com_size = layout.com_size();
+  r.network.output_size = layout.output_size();
+  if (layout.preset == Preset::kPaper) {
+    r.network.hidden = 256;
+    r.network.fc_relu = false;
+    r.network.dropout = 0;
+    r.epochs = 8;
+    r.learning_rate = 0.01;  // SGD with momentum 0.9
+    r.adam = false;
+    r.history_noise = 0;
+  } else {
+    r.network.hidden = 512;
+    r.network.fc_relu = true;
+    r.network.dropout = 0.1;
+    r.epochs = 8;
+    r.learning_rate = 1e-3;  // Adam
+    r.adam = true;
+    r.history_noise = 0.1;
+  }
+  return r;
+}
+
+struct SampleRef {
+  int clip;
+  int frame;
+};
+
+std::vector<SampleRef> AllSamples(const std::vector<DataClip>& clips) {
+  std::vector<SampleRef> out;
+  for (int c = 0; c < static_cast<int>(clips.size()); ++c) {
+    for (int f = 0; f < clips[c].clip.frame_count(); ++f) out.push_back({c, f});
+  }
+  return out;
+}
+
+struct Batch {
+  torch::Tensor history, com, target;
+};
+
+Batch MakeBatch(const FeatureLayout& layout, const std::vector<DataClip>& clips,
+                const std::vector<SampleRef>& samples, size_t begin, size_t end) {
+  const int64_t b = static_cast<int64_t>(end - begin);
+  Batch batch;
+  batch.history = torch::empty({b, layout.history, layout.pose_size()});
+  batch.com = torch::empty({b, layout.com_size()});
+  batch.target = torch::empty({b, layout.output_size()});
+  float* h = batch.history.data_ptr<float>();
+  float* c = batch.com.data_ptr<float>();
+  float* t = batch.target.data_ptr<float>();
+  for (int64_t i = 0; i < b; ++i) {
+    const SampleRef& s = samples[begin + i];
+    WriteSample(layout, clips[s.clip], s.frame, h + i * layout.history * layout.pose_size(),
+                c + i * layout.com_size(), t + i * layout.output_size());
+  }
+  return batch;
+}
+
+// Mean and std of every feature over (a subsample of) the training samples.
+void ComputeNormalisation(const FeatureLayout& layout, const std::vector<DataClip>& clips,
+                          const std::vector<SampleRef>& samples, Normalisation* norm) {
+  std::vector<SampleRef> subset;
+  const size_t step = std::max<size_t>(1, samples.size() / 20000);
+  for (size_t i = 0; i < samples.size(); i += step) subset.push_back(samples[i]);
+  const Batch all = MakeBatch(layout, clips, subset, 0, subset.size());
+  auto stats = [](const torch::Tensor& x, torch::Tensor* mean, torch::Tensor* std) {
+    *mean = x.mean(0);
+    // A floor keeps near-constant features (e.g. the history root height of a
+    // still pose) from being blown up by normalisation.
+    *std = x.std(0).clamp_min(1e-2);
+  };
+  stats(all.history.reshape({-1, layout.pose_size()}), &norm->pose_mean, &norm->pose_std);
+  stats(all.com, &norm->com_mean, &norm->com_std);
+  stats(all.target, &norm->out_mean, &norm->out_std);
+}
+
+// Average standing pose: frames where the COM barely moves and both feet are
+// planted, Hips heading removed, root at the origin.
+RigPose StandingPose(const std::vector<DataClip>& clips, double* out_height) {
+  Eigen::Vector4d sums[kRigJointCount];
+  for (auto& s : sums) s.setZero();
+  double height = 0;
+  long count = 0;
+  for (const DataClip& c : clips) {
+    for (int f = 1; f < c.clip.frame_count(); ++f) {
+      if ((c.com[f] - c.com[f - 1]).norm() * RigClip::kFps > 0.05) continue;
+      if (c.contacts[f][0] < 0.5f || c.contacts[f][1] < 0.5f) continue;
+      const RigPose& p = c.clip.poses[f];
+      const BodyFrame frame = BodyFrameOf(p);
+      const Eigen::Quaterniond yaw(Eigen::AngleAxisd(frame.yaw, Eigen::Vector3d::UnitZ()));
+      for (int j = 0; j < kRigJointCount; ++j) {
+        Eigen::Quaterniond q = j == kHips ? yaw.conjugate() * p.local_rotations[j] : p.local_rotations[j];
+        if (q.w() < 0) q.coeffs() *= -1;
+        sums[j] += Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+      }
+      height += p.root_position.z();
+      ++count;
+    }
+  }
+  RigPose pose;
+  if (count == 0) {
+    *out_height = 0.95;
+    pose.root_position = {0, 0, 0.95};
+    return pose;
+  }
+  for (int j = 0; j < kRigJointCount; ++j) {
+    const Eigen::Vector4d s = sums[j].normalized();
+    pose.local_rotations[j] = Eigen::Quaterniond(s[0], s[1], s[2], s[3]);
+  }
+  *out_height = height / count;
+  pose.root_position = {0, 0, *out_height};
+  return pose;
+}
+
+RigSkeleton MeanSkeleton(const std::vector<DataClip>& clips) {
+  RigSkeleton s;
+  for (const DataClip& c : clips) {
+    for (int j = 0; j < kRigJointCount; ++j) {
+      s.offsets[j] += c.clip.skeleton.offsets[j] / clips.size();
+      s.end_offsets[j] += c.clip.skeleton.end_offsets[j] / clips.size();
+    }
+  }
+  return s;
+}
+
+std::string FormatSeconds(double s) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return buffer;
+}
+
+double Evaluate(ModelImpl& impl, const std::vector<DataClip>& clips, const std::vector<SampleRef>& samples,
+                int batch_size) {
+  torch::NoGradGuard no_grad;
+  impl.network->eval();
+  double sum = 0;
+  size_t n = 0;
+  for (size_t begin = 0; begin < samples.size(); begin += batch_size) {
+    const size_t end = std::min(samples.size(), begin + batch_size);
+    Batch b = MakeBatch(impl.layout, clips, samples, begin, end);
+    const auto h = (b.history - impl.norm.pose_mean) / impl.norm.pose_std;
+    const auto c = (b.com - impl.norm.com_mean) / impl.norm.com_std;
+    const auto t = (b.target - impl.norm.out_mean) / impl.norm.out_std;
+    sum += torch::mse_loss(impl.network->forward(h, c), t).item<double>() * (end - begin);
+    n += end - begin;
+  }
+  return n ? sum / n : 0;
+}
+
+}  // namespace
+
+TrainingResult Train(const TrainingOptions& options) {
+  const auto start = Clock::now();
+  torch::manual_seed(options.seed);
+  torch::set_num_threads(std::max(1, options.threads));
+  const FeatureLayout layout = FeatureLayout::For(ParsePreset(options.preset), options.history);
+  Recipe recipe = RecipeFor(layout);
+  if (options.epochs > 0) recipe.epochs = options.epochs;
+  const bool bar = !options.quiet && isatty(2);
+  auto log = [&](const std::string& s) {
+    if (!options.quiet) std::fprintf(stderr, "%s\n", s.c_str());
+  };
+
+  DataSetOptions data_options;
+  data_options.layout = layout;
+  data_options.seed = options.seed;
+  const DataSet data = BuildDataSet(options.folders, data_options, log);
+  if (data.train.empty()) throw std::runtime_error("no training clips");
+  log("data set: " + std::to_string(data.train.size()) + " training clips (" +
+      std::to_string(data.train_frames()) + " frames with mirrors), " +
+      std::to_string(data.validation.size()) + " validation clips (" +
+      std::to_string(data.validation_frames()) + " frames)");
+
+  auto impl = std::make_unique<ModelImpl>(layout, recipe.network);
+  std::vector<SampleRef> train_samples = AllSamples(data.train);
+  std::vector<SampleRef> validation_samples = AllSamples(data.validation);
+  if (validation_samples.size() > 20000) {
+    std::vector<SampleRef> every;
+    const size_t step = validation_samples.size() / 20000 + 1;
+    for (size_t i = 0; i < validation_samples.size(); i += step) every.push_back(validation_samples[i]);
+    validation_samples = every;
+  }
+  ComputeNormalisation(layout, data.train, train_samples, &impl->norm);
+  impl->skeleton = MeanSkeleton(data.train);
+  double standing_height = 0;
+  impl->standing_pose = StandingPose(data.train, &standing_height);
+
+  std::unique_ptr<torch::optim::Optimizer> optimizer;
+  if (recipe.adam) {
+    optimizer = std::make_unique<torch::optim::Adam>(impl->network->parameters(),
+                                                     torch::optim::AdamOptions(recipe.learning_rate));
+  } else {
+    optimizer = std::make_unique<torch::optim::SGD>(
+        impl->network->parameters(), torch::optim::SGDOptions(recipe.learning_rate).momentum(0.9));
+  }
+  const std::string checkpoint = options.output + ".ckpt";
+  int first_epoch = 0;
+  if (options.resume && std::filesystem::exists(checkpoint)) {
+    torch::serialize::InputArchive archive;
+    archive.load_from(checkpoint);
+    impl->network->load(archive);
+    torch::serialize::InputArchive optimizer_archive;
+    archive.read("optimizer", optimizer_archive);
+    optimizer->load(optimizer_archive);
+    torch::Tensor epoch;
+    archive.read("epoch", epoch);
+    first_epoch = epoch.item<int>();
+    log("resuming from " + checkpoint + " after epoch " + std::to_string(first_epoch));
+  }
+
+  TrainingResult result;
+  for (const DataClip& c : data.validation) result.validation_clips.push_back(c.path);
+  const long per_epoch = options.samples_per_epoch > 0
+                             ? std::min<long>(options.samples_per_epoch, train_samples.size())
+                             : static_cast<long>(train_samples.size());
+  const long batches = (per_epoch + options.batch_size - 1) / options.batch_size;
+  const auto train_start = Clock::now();
+  for (int epoch = first_epoch; epoch < recipe.epochs; ++epoch) {
+    std::mt19937 rng(options.seed * 1000003u + epoch);
+    std::shuffle(train_samples.begin(), train_samples.end(), rng);
+    // Step decay: the last quarter of the epochs at a tenth of the rate.
+    const double rate = epoch >= recipe.epochs * 3 / 4 && recipe.epochs > 1 ? recipe.learning_rate * 0.1
+                                                                            : recipe.learning_rate;
+    for (auto& group : optimizer->param_groups()) {
+      if (recipe.adam) {
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
+      } else {
+        static_cast<torch::optim::SGDOptions&>(group.options()).lr(rate);
+      }
+    }
+    impl->network->train();
+    double loss_sum = 0;
+    for (long b = 0; b < batches; ++b) {
+      const size_t begin = b * options.batch_size;
+      const size_t end = std::min<size_t>(per_epoch, begin + options.batch_size);
+      Batch batch = MakeBatch(layout, data.train, train_samples, begin, end);
+      auto h = (batch.history - impl->norm.pose_mean) / impl->norm.pose_std;
+      if (recipe.history_noise > 0) h = h + recipe.history_noise * torch::randn_like(h);
+      const auto c = (batch.com - impl->norm.com_mean) / impl->norm.com_std;
+      const auto t = (batch.target - impl->norm.out_mean) / impl->norm.out_std;
+      optimizer->zero_grad();
+      const torch::Tensor loss = torch::mse_loss(impl->network->forward(h, c), t);
+      loss.backward();
+      optimizer->step();
+      loss_sum += loss.item<double>();
+      if (bar && (b % 20 == 0 || b + 1 == batches)) {
+        const double elapsed = std::chrono::duration<double>(Clock::now() - train_start).count();
+        const double done = (epoch - first_epoch) + (b + 1.0) / batches;
+        const double left = elapsed / done * (recipe.epochs - first_epoch - done);
+        std::fprintf(stderr, "\repoch %d/%d [%3d%%] loss %.4f  val %.4f  elapsed %s  left %s   ",
+                     epoch + 1, recipe.epochs, static_cast<int>(100.0 * (b + 1) / batches),
+                     loss_sum / (b + 1), result.final_validation_loss,
+                     FormatSeconds(elapsed).c_str(), FormatSeconds(left).c_str());
+      }
+    }
+    result.final_train_loss = loss_sum / std::max<long>(1, batches);
+    result.final_validation_loss = Evaluate(*impl, data.validation, validation_samples, 1024);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    if (bar) std::fprintf(stderr, "\n");
+    log("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(recipe.epochs) +
+        ": train loss " + std::to_string(result.final_train_loss) + ", validation loss " +
+        std::to_string(result.final_validation_loss) + ", " + FormatSeconds(elapsed) + " elapsed");
+
+    // The model after every epoch, and the resumable state.
+    impl->training = {
+        {"summary", "trained " + std::to_string(epoch + 1) + " epochs on " +
+                        std::to_string(data.train.size()) + " clips, validation loss " +
+                        std::to_string(result.final_validation_loss)},
+        {"epochs", epoch + 1}, {"seed", options.seed}, {"threads", options.threads},
+        {"train_loss", result.final_train_loss}, {"validation_loss", result.final_validation_loss},
+        {"validation_clips", result.validation_clips}, {"standing_height", standing_height}};
+    torch::serialize::OutputArchive archive;
+    impl->network->save(archive);
+    torch::serialize::OutputArchive optimizer_archive;
+    optimizer->save(optimizer_archive);
+    archive.write("optimizer", optimizer_archive);
+    archive.write("epoch", torch::tensor(epoch + 1));
+    archive.save_to(checkpoint);
+    // Save through a temporary Model view of the same impl.
+    auto view = ModelImpl::MakeModel(std::make_unique<ModelImpl>(*impl));
+    view->Save(options.output);
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.model = Model::Load(options.output);
+  return result;
+}
+
+}  // namespace poise

@@ -1,0 +1,439 @@
+// _poise: the Poise core and learning library for Python (Blender's).
+//
+// Conventions of every function here:
+//  - arrays in and out are numpy float64, C order (row-major);
+//  - lengths in metres, Blender world (Z up), 30 frames per second;
+//  - rotations are unit quaternions (w, x, y, z), local to the parent joint
+//    (Hips: to the world); the rig's joints are in rig order (rig_joint_names);
+//  - a user error (bad shape, non-finite value, unreadable file, incompatible
+//    model) raises ValueError, anything else RuntimeError, with the C++
+//    message unchanged.
+//
+// The add-on imports this through poise/native.py, which first checks that
+// the module was built for the running Python (see _poise_build.json).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "poise/bvh.h"
+#include "poise/center_of_mass.h"
+#include "poise/joint_map.h"
+#include "poise/kinematics.h"
+#include "poise/model.h"
+#include "poise/motion_generator.h"
+#include "poise/retarget.h"
+#include "poise/rig.h"
+#include "poise/units.h"
+
+#ifndef POISE_VERSION
+#define POISE_VERSION "unknown"
+#endif
+#ifndef POISE_EXT_SUFFIX
+#define POISE_EXT_SUFFIX "unknown"
+#endif
+
+namespace py = pybind11;
+
+namespace poise {
+namespace {
+
+// Arrays accepted from Python: any numeric input is converted to a C-order
+// float64 copy (forcecast), so callers may pass lists or float32 arrays.
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+std::string ShapeText(const Array& a) {
+  std::ostringstream out;
+  out << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) {
+    if (i) out << ", ";
+    out << a.shape(i);
+  }
+  if (a.ndim() == 1) out << ",";
+  out << ")";
+  return out.str();
+}
+
+// Checks that `a` has shape (N, tail...) with N >= min_rows and returns N.
+// `expected` is the shape as the message shows it, e.g. "(N, 3)".
+py::ssize_t CheckShape(const Array& a, const char* name, const std::vector<py::ssize_t>& tail,
+                       const char* expected, py::ssize_t min_rows = 1) {
+  bool ok = a.ndim() == static_cast<py::ssize_t>(tail.size() + 1) && a.shape(0) >= min_rows;
+  for (std::size_t i = 0; ok && i < tail.size(); ++i) ok = a.shape(i + 1) == tail[i];
+  if (!ok) {
+    std::ostringstream out;
+    out << name << ": expected shape " << expected << " with N >= " << min_rows << ", got "
+        << ShapeText(a);
+    throw std::invalid_argument(out.str());
+  }
+  return a.shape(0);
+}
+
+// Throws naming the first row of `a` that holds a NaN or an infinity.
+void CheckFinite(const Array& a, const char* name) {
+  const py::ssize_t rows = a.shape(0);
+  const py::ssize_t per_row = rows ? a.size() / rows : 0;
+  const double* data = a.data();
+  for (py::ssize_t r = 0; r < rows; ++r) {
+    for (py::ssize_t k = 0; k < per_row; ++k) {
+      if (!std::isfinite(data[r * per_row + k])) {
+        throw std::invalid_argument(std::string(name) + " row " + std::to_string(r) +
+                                    " is not finite");
+      }
+    }
+  }
+}
+
+Array NewArray(std::vector<py::ssize_t> shape) { return Array(shape); }
+
+Array Vec3Array(const std::array<Eigen::Vector3d, kRigJointCount>& v) {
+  Array out = NewArray({kRigJointCount, 3});
+  auto m = out.mutable_unchecked<2>();
+  for (int j = 0; j < kRigJointCount; ++j) {
+    for (int k = 0; k < 3; ++k) m(j, k) = v[j][k];
+  }
+  return out;
+}
+
+// A (15, 3) array as skeleton offsets; `name` is for messages.
+void ReadOffsets(const Array& a, const char* name,
+                 std::array<Eigen::Vector3d, kRigJointCount>* out) {
+  if (a.ndim() != 2 || a.shape(0) != kRigJointCount || a.shape(1) != 3) {
+    throw std::invalid_argument(std::string(name) + ": expected shape (15, 3), got " +
+                                ShapeText(a));
+  }
+  CheckFinite(a, name);
+  auto m = a.unchecked<2>();
+  for (int j = 0; j < kRigJointCount; ++j) (*out)[j] = {m(j, 0), m(j, 1), m(j, 2)};
+}
+
+RigSkeleton SkeletonFromArrays(const Array& rest_offsets, const Array& end_offsets) {
+  RigSkeleton skeleton;
+  ReadOffsets(rest_offsets, "rest_offsets", &skeleton.offsets);
+  ReadOffsets(end_offsets, "end_offsets", &skeleton.end_offsets);
+  return skeleton;
+}
+
+// Poses from root (N, 3) and rotations (N, 15, 4) arrays. Quaternions are
+// normalised; a (nearly) zero quaternion is an error.
+std::vector<RigPose> PosesFromArrays(const Array& root, const Array& rotations,
+                                     const char* root_name, const char* rotations_name) {
+  const py::ssize_t n = CheckShape(root, root_name, {3}, "(N, 3)");
+  CheckShape(rotations, rotations_name, {kRigJointCount, 4}, "(N, 15, 4)");
+  if (rotations.shape(0) != n) {
+    throw std::invalid_argument(std::string(rotations_name) + ": expected " + std::to_string(n) +
+                                " frames like " + root_name + ", got " +
+                                std::to_string(rotations.shape(0)));
+  }
+  CheckFinite(root, root_name);
+  CheckFinite(rotations, rotations_name);
+  auto r = root.unchecked<2>();
+  auto q = rotations.unchecked<3>();
+  std::vector<RigPose> poses(static_cast<std::size_t>(n));
+  for (py::ssize_t f = 0; f < n; ++f) {
+    RigPose& pose = poses[f];
+    pose.root_position = {r(f, 0), r(f, 1), r(f, 2)};
+    for (int j = 0; j < kRigJointCount; ++j) {
+      Eigen::Quaterniond rotation(q(f, j, 0), q(f, j, 1), q(f, j, 2), q(f, j, 3));
+      const double norm = rotation.norm();
+      if (norm < 1e-8) {
+        throw std::invalid_argument(std::string(rotations_name) + " row " + std::to_string(f) +
+                                    ": the quaternion of " + RigJointName(j) +
+                                    " is zero, expected a unit quaternion (w, x, y, z)");
+      }
+      pose.local_rotations[j] = Eigen::Quaterniond(rotation.coeffs() / norm);
+    }
+  }
+  return poses;
+}
+
+// {"root": (N, 3), "rotations": (N, 15, 4)} of `poses`.
+std::pair<Array, Array> PosesToArrays(const std::vector<RigPose>& poses) {
+  const auto n = static_cast<py::ssize_t>(poses.size());
+  Array root = NewArray({n, 3});
+  Array rotations = NewArray({n, kRigJointCount, 4});
+  auto r = root.mutable_unchecked<2>();
+  auto q = rotations.mutable_unchecked<3>();
+  for (py::ssize_t f = 0; f < n; ++f) {
+    const RigPose& pose = poses[f];
+    for (int k = 0; k < 3; ++k) r(f, k) = pose.root_position[k];
+    for (int j = 0; j < kRigJointCount; ++j) {
+      const Eigen::Quaterniond& rotation = pose.local_rotations[j];
+      q(f, j, 0) = rotation.w();
+      q(f, j, 1) = rotation.x();
+      q(f, j, 2) = rotation.y();
+      q(f, j, 3) = rotation.z();
+    }
+  }
+  return {root, rotations};
+}
+
+py::dict Generate(const std::shared_ptr<Model>& model, const Array& com,
+                  const std::optional<Array>& seed_root, const std::optional<Array>& seed_rotations,
+                  const py::object& progress, bool foot_locking) {
+  if (!model) throw std::invalid_argument("model: expected a poise Model, got None");
+  const py::ssize_t n = CheckShape(com, "com", {3}, "(N, 3)");
+  CheckFinite(com, "com");
+  std::vector<Eigen::Vector3d> com_path(static_cast<std::size_t>(n));
+  auto c = com.unchecked<2>();
+  for (py::ssize_t f = 0; f < n; ++f) com_path[f] = {c(f, 0), c(f, 1), c(f, 2)};
+
+  if (seed_root.has_value() != seed_rotations.has_value()) {
+    throw std::invalid_argument(
+        "seed_root and seed_rotations: expected both or neither, got only " +
+        std::string(seed_root ? "seed_root" : "seed_rotations"));
+  }
+  std::vector<RigPose> seed;
+  if (seed_root) seed = PosesFromArrays(*seed_root, *seed_rotations, "seed_root", "seed_rotations");
+
+  GeneratorOptions options;
+  options.foot_locking = foot_locking;
+  GeneratorStats stats;
+  std::vector<RigPose> poses;
+  {
+    // The generator runs without the GIL; the progress callback takes it back.
+    // Only an explicit False cancels: a callback that returns None (prints,
+    // updates a progress bar) goes on.
+    std::function<bool(int, int)> callback;
+    if (!progress.is_none()) {
+      if (!PyCallable_Check(progress.ptr())) {
+        throw std::invalid_argument("progress: expected a callable progress(done, total), got " +
+                                    std::string(py::str(py::type::of(progress).attr("__name__"))));
+      }
+      callback = [&progress](int done, int total) {
+        py::gil_scoped_acquire gil;
+        const py::object result = progress(done, total);
+        return result.is_none() || static_cast<bool>(py::bool_(result));
+      };
+    }
+    py::gil_scoped_release release;
+    poses = GenerateMotion(model, com_path, seed, options, callback, &stats);
+  }
+  auto [root, rotations] = PosesToArrays(poses);
+  py::dict out;
+  out["root"] = root;
+  out["rotations"] = rotations;
+  out["clamped_com_frames"] = stats.clamped_com_frames;
+  out["non_finite_frames"] = stats.non_finite_frames;
+  return out;
+}
+
+std::string ReportText(const std::string& path, const RetargetReport& report) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  out << path << "\n";
+  out << "  skeleton: " << report.map.family << "\n";
+  out << "  units: " << LengthUnitName(report.source_unit) << " (" << report.unit_reason << ")\n";
+  out << "  root position: " << RootPositionModeName(report.root_mode);
+  if (!report.root_reason.empty()) out << " (" << report.root_reason << ")";
+  out << "\n";
+  out << "  frames: " << report.source_frames << " at " << report.source_fps << " fps -> "
+      << report.frames << " at 30 fps\n";
+  if (report.mean_joint_error_m > 0 || report.max_joint_error_m > 0) {
+    out << "  joint error: mean " << report.mean_joint_error_m * 100 << " cm, max "
+        << report.max_joint_error_m * 100 << " cm (" << RigJointName(report.worst_joint) << "), "
+        << report.frames_over_3cm << " frames over 3 cm\n";
+    out << "  end point error: mean " << report.mean_tail_error_m * 100 << " cm, max "
+        << report.max_tail_error_m * 100 << " cm\n";
+  }
+  for (const std::string& note : report.map.notes) out << "  note: " << note << "\n";
+  return out.str();
+}
+
+py::dict ImportBvh(const std::string& path, const std::optional<std::string>& source_units,
+                   const std::optional<std::string>& map_path) {
+  RetargetOptions options;
+  if (source_units && !source_units->empty()) {
+    options.source_units = ParseLengthUnit(*source_units);
+    if (!options.source_units) {
+      throw std::invalid_argument("source_units: expected one of m, cm, mm, in, got '" +
+                                  *source_units + "'");
+    }
+  }
+  if (map_path) options.map_path = *map_path;
+  RetargetResult result;
+  {
+    py::gil_scoped_release release;
+    result = LoadRigClip(path, options);
+  }
+  auto [root, rotations] = PosesToArrays(result.clip.poses);
+  py::dict out;
+  out["root"] = root;
+  out["rotations"] = rotations;
+  out["rest_offsets"] = Vec3Array(result.clip.skeleton.offsets);
+  out["end_offsets"] = Vec3Array(result.clip.skeleton.end_offsets);
+  out["fps"] = RigClip::kFps;
+  out["family"] = result.report.map.family;
+  out["report"] = ReportText(path, result.report);
+  return out;
+}
+
+Array CenterOfMassArray(const Array& rest_offsets, const Array& end_offsets, const Array& root,
+                        const Array& rotations) {
+  const RigSkeleton skeleton = SkeletonFromArrays(rest_offsets, end_offsets);
+  const std::vector<RigPose> poses = PosesFromArrays(root, rotations, "root", "rotations");
+  const auto n = static_cast<py::ssize_t>(poses.size());
+  Array out = NewArray({n, 3});
+  auto m = out.mutable_unchecked<2>();
+  for (py::ssize_t f = 0; f < n; ++f) {
+    const Eigen::Vector3d com = CenterOfMass(skeleton, poses[f]);
+    for (int k = 0; k < 3; ++k) m(f, k) = com[k];
+  }
+  return out;
+}
+
+py::tuple ForwardKinematicsArrays(const Array& rest_offsets, const Array& end_offsets,
+                                  const Array& root, const Array& rotations) {
+  const RigSkeleton skeleton = SkeletonFromArrays(rest_offsets, end_offsets);
+  const std::vector<RigPose> poses = PosesFromArrays(root, rotations, "root", "rotations");
+  const auto n = static_cast<py::ssize_t>(poses.size());
+  Array joints = NewArray({n, kRigJointCount, 3});
+  Array tails = NewArray({n, kRigJointCount, 3});
+  auto p = joints.mutable_unchecked<3>();
+  auto t = tails.mutable_unchecked<3>();
+  RigGlobalPose global;
+  for (py::ssize_t f = 0; f < n; ++f) {
+    ForwardKinematics(skeleton, poses[f], &global);
+    for (int j = 0; j < kRigJointCount; ++j) {
+      for (int k = 0; k < 3; ++k) {
+        p(f, j, k) = global.joint_positions[j][k];
+        t(f, j, k) = global.tail_positions[j][k];
+      }
+    }
+  }
+  return py::make_tuple(joints, tails);
+}
+
+std::string CompilerText() {
+#if defined(__clang__)
+  return "clang " __clang_version__;
+#elif defined(__GNUC__)
+  return "gcc " __VERSION__;
+#else
+  return "unknown";
+#endif
+}
+
+}  // namespace
+}  // namespace poise
+
+PYBIND11_MODULE(_poise, m) {
+  using namespace poise;
+  m.doc() = "Poise: centre-of-mass path in, 15-joint rig animation out (metres, Z up, 30 fps).";
+
+  // User errors are ValueError, everything else RuntimeError; the message is
+  // the C++ one. pybind11 already maps std::invalid_argument to ValueError.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const BvhError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const JointMapError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const ModelError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  m.def(
+      "rig_joint_names",
+      [] {
+        std::vector<std::string> names;
+        for (int j = 0; j < kRigJointCount; ++j) names.emplace_back(RigJointName(j));
+        return names;
+      },
+      "The 15 joint names in rig order (also the Blender bone names).");
+  m.def(
+      "rig_parents",
+      [] {
+        std::vector<int> parents;
+        for (int j = 0; j < kRigJointCount; ++j) parents.push_back(RigParent(j));
+        return parents;
+      },
+      "Parent index of each joint, -1 for Hips; parent < joint.");
+  m.def(
+      "rig_tail_children",
+      [] {
+        std::vector<int> children;
+        for (int j = 0; j < kRigJointCount; ++j) children.push_back(RigTailChild(j));
+        return children;
+      },
+      "The chain child that is each joint's tail, -1 for the end joints.");
+  m.def(
+      "rig_masses",
+      [] {
+        std::vector<double> masses;
+        for (int j = 0; j < kRigJointCount; ++j) masses.push_back(RigMass(j));
+        return masses;
+      },
+      "Mass of each body part (Table 1 of the paper), in rig order.");
+  m.def(
+      "default_rig",
+      [] {
+        const RigSkeleton s = DefaultRigSkeleton();
+        return py::make_tuple(Vec3Array(s.offsets), Vec3Array(s.end_offsets));
+      },
+      "(rest_offsets (15, 3), end_offsets (15, 3)) of the default adult rig (T-pose).");
+
+  py::class_<Model, std::shared_ptr<Model>>(m, "Model", "A trained Poise model (a .pmdl file).")
+      .def(py::init([](const std::string& path) { return Model::Load(path); }), py::arg("path"),
+           "Loads a model file; ValueError naming the file when it cannot be used.")
+      .def_property_readonly("history", &Model::history, "Frames of history the network reads.")
+      .def_property_readonly("preset", &Model::preset, "Network preset: 'paper' or 'poise'.")
+      .def("describe", &Model::Describe, "One paragraph about the model.")
+      .def_property_readonly(
+          "rest_offsets", [](const Model& model) { return Vec3Array(model.skeleton().offsets); },
+          "(15, 3): each joint's position in its parent's frame, metres.")
+      .def_property_readonly(
+          "end_offsets", [](const Model& model) { return Vec3Array(model.skeleton().end_offsets); },
+          "(15, 3): end points of Head, Hands and Feet in their own frame; zero elsewhere.")
+      .def(
+          "standing_pose",
+          [](const Model& model) {
+            auto [root, rotations] = PosesToArrays({model.standing_pose()});
+            return py::make_tuple(root[py::int_(0)], rotations[py::int_(0)]);
+          },
+          "(root (3,), rotations (15, 4) w, x, y, z): the standing pose, at the origin.");
+
+  m.def("generate", &Generate, py::arg("model"), py::arg("com"), py::arg("seed_root") = py::none(),
+        py::arg("seed_rotations") = py::none(), py::arg("progress") = py::none(),
+        py::arg("foot_locking") = true,
+        "Generates one pose per COM sample (30 fps).\n\n"
+        "com: (N, 3). seed_root (M, 3) and seed_rotations (M, 15, 4): the starting history\n"
+        "(default: standing under com[0]). progress(done, total) -> False cancels\n"
+        "(RuntimeError('cancelled')). Returns dict(root (N, 3), rotations (N, 15, 4),\n"
+        "clamped_com_frames, non_finite_frames).");
+  m.def("import_bvh", &ImportBvh, py::arg("path"), py::arg("source_units") = py::none(),
+        py::arg("map_path") = py::none(),
+        "Reads a BVH onto the rig (retargeted, 30 fps). Returns dict(root, rotations,\n"
+        "rest_offsets, end_offsets, fps, family, report).");
+  m.def("center_of_mass", &CenterOfMassArray, py::arg("rest_offsets"), py::arg("end_offsets"),
+        py::arg("root"), py::arg("rotations"), "COM of every frame, (N, 3).");
+  m.def("forward_kinematics", &ForwardKinematicsArrays, py::arg("rest_offsets"),
+        py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
+        "(joints (N, 15, 3), tails (N, 15, 3)): world positions of every joint and tail.");
+
+  py::dict info;
+  info["python"] = std::to_string(PY_MAJOR_VERSION) + "." + std::to_string(PY_MINOR_VERSION);
+  info["ext_suffix"] = POISE_EXT_SUFFIX;
+#if defined(__linux__)
+  info["platform"] = "linux";
+#elif defined(__APPLE__)
+  info["platform"] = "darwin";
+#elif defined(_WIN32)
+  info["platform"] = "win32";
+#else
+  info["platform"] = "unknown";
+#endif
+  info["compiler"] = CompilerText();
+  info["poise_version"] = POISE_VERSION;
+  m.attr("BUILD_INFO") = info;
+  m.attr("__version__") = POISE_VERSION;
+}
