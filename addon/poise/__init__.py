@@ -1,0 +1,40 @@
+"""Poise: keyframe a centre-of-mass empty, bake a walking 15-joint armature.
+
+The work lives in plain modules (`core` and what it uses) that scripts and
+tests call without operators; this file only registers the add-on.
+"""
+
+bl_info = {
+    "name": "Poise",
+    "author": "Poise contributors",
+    "version": (0, 1, 0),
+    "blender": (3, 4, 0),
+    "location": "View3D > Sidebar > Poise; File > Import > Poise BVH",
+    "description": "Turns an animated centre-of-mass empty into full-body "
+                   "character animation (15-joint rig)",
+    "category": "Animation",
+}
+
+if "bpy" in locals():
+    # Reloading the add-on (F3 > Reload Scripts) reloads the modules too.
+    import importlib
+    for _name in ("native", "rig_math", "rig_armature", "action_io",
+                  "quality", "core", "properties", "operators", "panels"):
+        if _name in locals():
+            importlib.reload(locals()[_name])
+
+import bpy  # noqa: E402,F401
+
+from . import operators, panels, properties  # noqa: E402
+
+_MODULES = (properties, operators, panels)
+
+
+def register():
+    for module in _MODULES:
+        module.register()
+
+
+def unregister():
+    for module in reversed(_MODULES):
+        module.unregister()

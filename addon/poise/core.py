@@ -1,0 +1,367 @@
+"""What the operators do, as plain functions scripts and tests can call.
+
+Each function takes the context (and optional objects), reports warnings and
+information through `report(level, message)` (levels as in
+Operator.report: 'INFO', 'WARNING') and raises PoiseError with a message
+that says what to do when it cannot proceed. They change the scene only once
+everything that can fail has been done.
+"""
+
+import math
+import os
+import time
+
+import bpy
+import numpy as np
+
+from . import action_io, native, quality, rig_armature, rig_math
+from .rig_armature import PoiseError
+from .rig_math import JOINTS, RIG_FPS
+
+MODEL_NAME = "poise_default.pmdl"
+# Fewest scene frames a bake accepts.
+MIN_BAKE_FRAMES = 2
+
+
+def print_report(level, message):
+    print("Poise %s: %s" % (level, message))
+
+
+def default_model_path():
+    """The shipped model: inside the package (zip install) or in the checkout."""
+    packaged = os.path.join(native.PACKAGE_DIR, "models", MODEL_NAME)
+    if os.path.exists(packaged):
+        return packaged
+    return os.path.join(native.REPO_DIR, "models", MODEL_NAME)
+
+
+def _native():
+    try:
+        return native.load()
+    except native.NativeModuleError as e:
+        raise PoiseError(str(e)) from e
+
+
+_model_cache = {}
+
+
+def load_model(path=""):
+    """The model at `path` (default: the shipped one), cached while the file
+    is unchanged."""
+    module = _native()
+    path = bpy.path.abspath(path) if path else default_model_path()
+    if not os.path.exists(path):
+        raise PoiseError("Model file %s is missing: set the model path in the Poise panel "
+                         "(or train/copy the default model there)" % path)
+    key = (os.path.abspath(path), os.path.getmtime(path))
+    model = _model_cache.get(key)
+    if model is None:
+        try:
+            model = module.Model(path)
+        except ValueError as e:
+            raise PoiseError("Cannot use the model: %s" % e) from e
+        _model_cache.clear()
+        _model_cache[key] = model
+    return model
+
+
+def scene_fps(scene):
+    return scene.render.fps / scene.render.fps_base
+
+
+def _matrix(obj):
+    return np.array(obj.matrix_world, dtype=float)
+
+
+def _to_local(matrix, points):
+    inverse = np.linalg.inv(matrix)
+    return points @ inverse[:3, :3].T + inverse[:3, 3]
+
+
+def _to_world(matrix, points):
+    return points @ matrix[:3, :3].T + matrix[:3, 3]
+
+
+def find_rig(obj):
+    """(armature, com_empty) for an active armature or COM empty; either may be None."""
+    if obj is None:
+        return None, None
+    if obj.type == 'ARMATURE':
+        return obj, obj.poise.com_empty
+    if obj.type == 'EMPTY':
+        return obj.poise.armature, obj
+    return None, None
+
+
+def _link(armature, empty):
+    armature.poise.role = 'RIG'
+    armature.poise.com_empty = empty
+    empty.poise.role = 'COM'
+    empty.poise.armature = armature
+
+
+# --- Add COM rig ----------------------------------------------------------------------------
+
+def add_com_rig(context, model_path="", name="PoiseRig", report=print_report):
+    """Creates the rig armature (rest from the model) and its linked COM empty,
+    placed at the 3D cursor. Returns (armature, empty)."""
+    module = _native()
+    try:
+        model = load_model(model_path)
+        offsets, end_offsets = model.rest_offsets, model.end_offsets
+        standing_root, standing_rot = model.standing_pose()
+    except PoiseError as e:
+        report('WARNING', "%s; using the default rig" % e)
+        offsets, end_offsets = module.default_rig()
+        standing_root = offsets[0]
+        standing_rot = np.tile([1.0, 0.0, 0.0, 0.0], (len(JOINTS), 1))
+    cursor = np.array(context.scene.cursor.location, dtype=float)
+    # The COM of the pose the bake starts from, standing on the floor under
+    # the rig's rest root.
+    root = np.array([offsets[0][0], offsets[0][1], standing_root[2]])
+    com = module.center_of_mass(offsets, end_offsets, root[None], standing_rot[None])[0]
+
+    armature = rig_armature.create_armature(context, name, offsets, end_offsets,
+                                            location=tuple(cursor))
+    empty = bpy.data.objects.new(name + "_COM", None)
+    empty.empty_display_type = 'SPHERE'
+    empty.empty_display_size = 0.08
+    empty.show_in_front = True
+    empty.location = tuple(cursor + com)
+    context.collection.objects.link(empty)
+    _link(armature, empty)
+    for obj in context.view_layer.objects:
+        obj.select_set(False)
+    empty.select_set(True)
+    context.view_layer.objects.active = empty
+    report('INFO', "Added %s and %s: animate the empty's location, then Bake"
+           % (armature.name, empty.name))
+    return armature, empty
+
+
+# --- Bake -----------------------------------------------------------------------------------
+
+def _seed_from_action(armature, rest, scene, start, history):
+    anim = armature.animation_data
+    action = anim.action if anim else None
+    if action is None:
+        raise PoiseError("Start pose 'Current action' needs an action on '%s': "
+                         "choose 'Standing' or bake/import one first" % armature.name)
+    fps = scene_fps(scene)
+    frames = start - np.arange(history, 0, -1) * fps / RIG_FPS
+    location, basis = rig_armature.read_pose_track(armature, action, frames)
+    return rest.from_pose_bones(location, basis)
+
+
+def bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,
+         frame_end=None, foot_locking=True, report=print_report):
+    """Bakes the COM empty's path into a new action on the armature.
+
+    armature: the rig (default: from the active armature or COM empty).
+    frame_start/frame_end: inclusive scene frames (default: the scene range).
+    Returns a dict of what happened (also stored on armature.poise)."""
+    t0 = time.perf_counter()
+    scene = context.scene
+    if armature is None:
+        armature, empty = find_rig(context.active_object)
+        if armature is None:
+            raise PoiseError("Select the Poise armature or its COM empty "
+                             "(Add COM rig creates both)")
+    else:
+        empty = armature.poise.com_empty
+    rest = rig_armature.RestFrame(armature)
+    if empty is None:
+        raise PoiseError("Armature '%s' has no COM empty: use Add COM rig, or Extract COM "
+                         "to make one from its action" % armature.name)
+    if not action_io.is_animated(empty):
+        raise PoiseError("COM empty '%s' is not animated: keyframe its location along the "
+                         "path (I > Location) first" % empty.name)
+    start = scene.frame_start if frame_start is None else int(frame_start)
+    end = scene.frame_end if frame_end is None else int(frame_end)
+    count = end - start + 1
+    if count < MIN_BAKE_FRAMES:
+        raise PoiseError("Frame range %d-%d has %d frame(s): a bake needs at least %d"
+                         % (start, end, max(count, 0), MIN_BAKE_FRAMES))
+    model = load_model(model_path)
+    module = _native()
+    difference = rest.max_difference(model.rest_offsets, model.end_offsets)
+    if difference > 1e-3:
+        report('WARNING', "Armature '%s' differs from the model's rig by %.1f cm: the COM "
+               "will not follow exactly (use Add COM rig for this model)"
+               % (armature.name, difference * 100))
+
+    # The COM path at 30 fps, in armature space (the generator's world).
+    fps = scene_fps(scene)
+    count30 = rig_math.frame_count_at(fps, count, RIG_FPS)
+    frames30 = start + np.arange(count30) * fps / RIG_FPS
+    matrix = _matrix(armature)
+    com30 = _to_local(matrix, action_io.sample_world_location(scene, empty, frames30))
+    seed_root = seed_rot = None
+    if start_pose == 'CURRENT':
+        seed_root, seed_rot = _seed_from_action(armature, rest, scene, start, model.history)
+
+    wm = context.window_manager
+    wm.progress_begin(0, count30)
+    try:
+        result = module.generate(model, com30, seed_root, seed_rot,
+                                 progress=lambda done, total: wm.progress_update(done),
+                                 foot_locking=foot_locking)
+    except (ValueError, RuntimeError) as e:
+        raise PoiseError("Generation failed: %s" % e) from e
+    finally:
+        wm.progress_end()
+
+    frames = np.arange(start, end + 1, dtype=float)
+    if count30 == count and abs(fps - RIG_FPS) < 1e-9:
+        root, rotations = result["root"], result["rotations"]
+    else:
+        root, rotations = rig_math.resample(result["root"], result["rotations"],
+                                            (frames - start) * RIG_FPS / fps)
+    location, basis = rest.to_pose_bones(root, rotations)
+    action = action_io.build_rig_action(armature.name + ".poise_bake", frames, location, basis)
+    try:
+        # Quality of what will be shown, at the scene frames.
+        target = action_io.sample_world_location(scene, empty, frames)
+        com = _to_world(matrix, module.center_of_mass(rest.offsets, rest.end_offsets, root,
+                                                      rotations))
+        joints, tails = module.forward_kinematics(rest.offsets, rest.end_offsets, root,
+                                                  rotations)
+        tails_world = _to_world(matrix, tails)
+        com_mean, com_max = quality.com_error_cm(com, target)
+        skate = quality.foot_skating_cm_per_s(tails_world, fps)
+    except Exception:
+        bpy.data.actions.remove(action)
+        raise
+
+    # Nothing can fail from here on: change the scene.
+    for pose_bone in armature.pose.bones:
+        if pose_bone.rotation_mode != 'QUATERNION':
+            pose_bone.rotation_mode = 'QUATERNION'
+    previous = action_io.assign_action(armature, action)
+    seconds = time.perf_counter() - t0
+    stats = armature.poise
+    stats.has_bake = True
+    stats.bake_frames = count
+    stats.bake_seconds = seconds
+    stats.com_error_mean_cm = com_mean
+    stats.com_error_max_cm = com_max
+    stats.foot_skate_cm_s = skate
+    stats.bake_action = action.name
+    stats.clamped_com_frames = result["clamped_com_frames"]
+    if result["clamped_com_frames"]:
+        report('WARNING', "%d frame(s) of the COM path moved faster than the model accepts "
+               "and were clamped" % result["clamped_com_frames"])
+    if result["non_finite_frames"]:
+        report('WARNING', "%d frame(s) could not be predicted and repeat the previous pose"
+               % result["non_finite_frames"])
+    report('INFO', "Baked %d frames into '%s' in %.2f s (COM error mean %.1f cm, max %.1f cm)%s"
+           % (count, action.name, seconds, com_mean, com_max,
+              "; previous action '%s' kept" % previous.name if previous else ""))
+    return {
+        "action": action, "previous_action": previous, "frames": count,
+        "seconds": seconds, "com_error_mean_cm": com_mean, "com_error_max_cm": com_max,
+        "foot_skate_cm_s": skate, "frames_30fps": count30,
+        "clamped_com_frames": result["clamped_com_frames"],
+        "non_finite_frames": result["non_finite_frames"],
+    }
+
+
+# --- Extract COM ----------------------------------------------------------------------------
+
+def armature_com_track(armature, frames):
+    """World COM of the armature's action at `frames`, (N, 3)."""
+    module = _native()
+    rest = rig_armature.RestFrame(armature)
+    anim = armature.animation_data
+    if anim is None or anim.action is None:
+        raise PoiseError("Armature '%s' has no action: import a BVH or bake first"
+                         % armature.name)
+    location, basis = rig_armature.read_pose_track(armature, anim.action, frames)
+    root, rotations = rest.from_pose_bones(location, basis)
+    local = module.center_of_mass(rest.offsets, rest.end_offsets, root, rotations)
+    return _to_world(_matrix(armature), local)
+
+
+def extract_com(context, armature=None, report=print_report):
+    """Writes the COM of the armature's action as location keys on its COM
+    empty (created and linked when missing). Returns the empty."""
+    if armature is None:
+        armature, _ = find_rig(context.active_object)
+    rig_armature.check_rig(armature)
+    anim = armature.animation_data
+    if anim is None or anim.action is None:
+        raise PoiseError("Armature '%s' has no action to extract the COM from: "
+                         "import a BVH or bake first" % armature.name)
+    first, last = anim.action.frame_range
+    frames = np.arange(int(math.floor(first)), int(math.ceil(last)) + 1, dtype=float)
+    com = armature_com_track(armature, frames)
+    empty = armature.poise.com_empty
+    if empty is not None and empty.parent is not None:
+        raise PoiseError("COM empty '%s' has a parent: clear it (Alt+P) first" % empty.name)
+    created = empty is None
+    if created:
+        empty = bpy.data.objects.new(armature.name + "_COM", None)
+        empty.empty_display_type = 'SPHERE'
+        empty.empty_display_size = 0.08
+        empty.show_in_front = True
+        context.collection.objects.link(empty)
+        _link(armature, empty)
+    action_io.write_location_keys(empty, frames, com, empty.name + "Action")
+    report('INFO', "%s COM empty '%s' with %d keys (frames %d-%d)"
+           % ("Created" if created else "Updated", empty.name, len(frames), frames[0],
+              frames[-1]))
+    return empty
+
+
+# --- Import BVH -----------------------------------------------------------------------------
+
+UNIT_CHOICES = ('AUTO', 'm', 'cm', 'mm', 'in')
+
+
+def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene_range=True,
+               report=print_report):
+    """Reads a BVH (any skeleton the core supports) onto the rig as a new
+    armature with an action starting at the scene's first frame. Returns the
+    armature."""
+    module = _native()
+    try:
+        clip = module.import_bvh(bpy.path.abspath(filepath),
+                                 None if source_units in ('', 'AUTO') else source_units,
+                                 bpy.path.abspath(map_path) if map_path else None)
+    except (ValueError, RuntimeError) as e:
+        raise PoiseError(str(e)) from e
+    scene = context.scene
+    fps = scene_fps(scene)
+    count30 = len(clip["root"])
+    start = scene.frame_start
+    count = rig_math.frame_count_at(RIG_FPS, count30, fps) if abs(fps - RIG_FPS) > 1e-9 \
+        else count30
+    frames = start + np.arange(count, dtype=float)
+    root, rotations = clip["root"], clip["rotations"]
+    if count != count30 or abs(fps - RIG_FPS) > 1e-9:
+        root, rotations = rig_math.resample(root, rotations, (frames - start) * RIG_FPS / fps)
+    name = bpy.path.display_name_from_filepath(filepath) or "PoiseBVH"
+    armature = rig_armature.create_armature(context, name, clip["rest_offsets"],
+                                            clip["end_offsets"])
+    try:
+        rest = rig_armature.RestFrame(armature)
+        location, basis = rest.to_pose_bones(root, rotations)
+        action = action_io.build_rig_action(name, frames, location, basis)
+    except Exception:
+        data = armature.data
+        bpy.data.objects.remove(armature)
+        bpy.data.armatures.remove(data)
+        raise
+    action_io.assign_action(armature, action)
+    armature.poise.role = 'RIG'
+    if update_scene_range:
+        scene.frame_end = int(frames[-1])
+    for obj in context.view_layer.objects:
+        obj.select_set(False)
+    armature.select_set(True)
+    context.view_layer.objects.active = armature
+    report('INFO', "Imported %s (%s): %d frames" % (filepath, clip["family"], count))
+    for line in clip["report"].splitlines()[1:]:
+        report('INFO', line.strip())
+    return armature
+

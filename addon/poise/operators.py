@@ -1,0 +1,145 @@
+"""Operators: thin wrappers that turn core's PoiseError into reports."""
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
+from bpy_extras.io_utils import ImportHelper
+
+from . import core
+from .properties import START_POSES
+from .rig_armature import PoiseError
+
+
+def _run(operator, function, *args, **kwargs):
+    """Calls function(..., report=...) and returns the operator result set."""
+    def report(level, message):
+        operator.report({level}, message)
+    try:
+        function(*args, report=report, **kwargs)
+    except PoiseError as e:
+        operator.report({'ERROR'}, str(e))
+        return {'CANCELLED'}
+    return {'FINISHED'}
+
+
+def _object_mode(cls, context):
+    if context.mode != 'OBJECT':
+        cls.poll_message_set("Switch to Object Mode first")
+        return False
+    return True
+
+
+class POISE_OT_add_com_rig(bpy.types.Operator):
+    """Add the 15-joint Poise armature and the COM empty that drives it"""
+    bl_idname = "poise.add_com_rig"
+    bl_label = "Add COM Rig"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    model_path: StringProperty(name="Model", subtype='FILE_PATH',
+                               description="Model whose rig to build; empty: the shipped one")
+
+    @classmethod
+    def poll(cls, context):
+        return _object_mode(cls, context)
+
+    def execute(self, context):
+        return _run(self, core.add_com_rig, context, model_path=self.model_path)
+
+
+class POISE_OT_bake(bpy.types.Operator):
+    """Generate the armature's motion from its COM empty's path into a new action"""
+    bl_idname = "poise.bake"
+    bl_label = "Bake"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    model_path: StringProperty(name="Model", subtype='FILE_PATH',
+                               description="Model file; empty: the shipped one")
+    start_pose: EnumProperty(name="Start pose", items=START_POSES, default='STANDING')
+    use_scene_range: BoolProperty(name="Scene range", default=True)
+    frame_start: IntProperty(name="Start", default=1, min=0)
+    frame_end: IntProperty(name="End", default=250, min=0)
+    foot_locking: BoolProperty(name="Foot locking", default=True)
+
+    @classmethod
+    def poll(cls, context):
+        if not _object_mode(cls, context):
+            return False
+        obj = context.active_object
+        if obj is None or obj.type not in {'ARMATURE', 'EMPTY'}:
+            cls.poll_message_set("Select the Poise armature or its COM empty")
+            return False
+        return True
+
+    def execute(self, context):
+        start = end = None
+        if not self.use_scene_range:
+            start, end = self.frame_start, self.frame_end
+        return _run(self, core.bake, context, model_path=self.model_path,
+                    start_pose=self.start_pose, frame_start=start, frame_end=end,
+                    foot_locking=self.foot_locking)
+
+
+class POISE_OT_extract_com(bpy.types.Operator):
+    """Key the COM empty from the armature's action (edit the path, then re-bake)"""
+    bl_idname = "poise.extract_com"
+    bl_label = "Extract COM"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        if not _object_mode(cls, context):
+            return False
+        obj = context.active_object
+        if obj is None or obj.type != 'ARMATURE':
+            cls.poll_message_set("Select a Poise armature with an action")
+            return False
+        return True
+
+    def execute(self, context):
+        return _run(self, core.extract_com, context)
+
+
+class POISE_OT_import_bvh(bpy.types.Operator, ImportHelper):
+    """Import a BVH onto the Poise rig (retargeted, 30 fps) as an armature with an action"""
+    bl_idname = "poise.import_bvh"
+    bl_label = "Import BVH (Poise)"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    filename_ext = ".bvh"
+    filter_glob: StringProperty(default="*.bvh", options={'HIDDEN'})
+    source_units: EnumProperty(
+        name="Units",
+        items=(('AUTO', "Detect", "Judge the unit from the skeleton's leg length"),
+               ('m', "Metres", ""), ('cm', "Centimetres", ""), ('mm', "Millimetres", ""),
+               ('in', "Inches", "")),
+        default='AUTO')
+    map_path: StringProperty(name="Joint map", subtype='FILE_PATH',
+                             description="Optional JSON joint map; empty: detect")
+    update_scene_range: BoolProperty(name="Update scene range", default=True)
+
+    @classmethod
+    def poll(cls, context):
+        return _object_mode(cls, context)
+
+    def execute(self, context):
+        return _run(self, core.import_bvh, context, self.filepath,
+                    source_units=self.source_units, map_path=self.map_path,
+                    update_scene_range=self.update_scene_range)
+
+
+def _menu_import(self, _context):
+    self.layout.operator(POISE_OT_import_bvh.bl_idname, text="Motion Capture via Poise (.bvh)")
+
+
+_CLASSES = (POISE_OT_add_com_rig, POISE_OT_bake, POISE_OT_extract_com, POISE_OT_import_bvh)
+
+
+def register():
+    for cls in _CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.TOPBAR_MT_file_import.append(_menu_import)
+
+
+def unregister():
+    bpy.types.TOPBAR_MT_file_import.remove(_menu_import)
+    for cls in reversed(_CLASSES):
+        bpy.utils.unregister_class(cls)

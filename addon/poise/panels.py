@@ -1,0 +1,84 @@
+"""The "Poise" tab of the 3D viewport's sidebar."""
+
+import bpy
+
+from . import core, native
+
+
+class POISE_PT_main(bpy.types.Panel):
+    bl_label = "Poise"
+    bl_idname = "POISE_PT_main"
+    bl_space_type = 'VIEW_3D'
+    bl_region_type = 'UI'
+    bl_category = "Poise"
+
+    def draw(self, context):
+        layout = self.layout
+        ok, message = native.status()
+        if not ok:
+            box = layout.box()
+            box.alert = True
+            box.label(text="Native module unavailable", icon='ERROR')
+            for line in _wrap(message, 48):
+                box.label(text=line)
+        settings = context.scene.poise
+        layout.operator("poise.add_com_rig", icon='ARMATURE_DATA')
+
+        armature, empty = core.find_rig(context.active_object)
+        col = layout.column(align=True)
+        col.label(text="Rig: %s" % (armature.name if armature else "-"))
+        col.label(text="COM empty: %s" % (empty.name if empty else "-"))
+
+        box = layout.box()
+        box.prop(settings, "model_path")
+        box.prop(settings, "start_pose")
+        box.prop(settings, "foot_locking")
+        box.prop(settings, "use_scene_range")
+        if not settings.use_scene_range:
+            row = box.row(align=True)
+            row.prop(settings, "frame_start")
+            row.prop(settings, "frame_end")
+        op = box.operator("poise.bake", icon='RENDER_ANIMATION')
+        op.model_path = settings.model_path
+        op.start_pose = settings.start_pose
+        op.foot_locking = settings.foot_locking
+        op.use_scene_range = settings.use_scene_range
+        op.frame_start = settings.frame_start
+        op.frame_end = settings.frame_end
+
+        if armature is not None and armature.poise.has_bake:
+            stats = armature.poise
+            col = layout.column(align=True)
+            col.label(text="Last bake: %s" % stats.bake_action)
+            col.label(text="%d frames in %.2f s" % (stats.bake_frames, stats.bake_seconds))
+            col.label(text="COM error: mean %.1f cm, max %.1f cm"
+                      % (stats.com_error_mean_cm, stats.com_error_max_cm))
+            col.label(text="Foot skating: %.1f cm/s" % stats.foot_skate_cm_s)
+            if stats.clamped_com_frames:
+                col.label(text="%d COM frames clamped" % stats.clamped_com_frames,
+                          icon='ERROR')
+
+        row = layout.row(align=True)
+        row.operator("poise.extract_com", icon='EMPTY_AXIS')
+        row.operator("poise.import_bvh", text="Import BVH", icon='IMPORT')
+
+
+def _wrap(text, width):
+    lines, line = [], ""
+    for word in text.split():
+        if line and len(line) + 1 + len(word) > width:
+            lines.append(line)
+            line = word
+        else:
+            line = "%s %s" % (line, word) if line else word
+    if line:
+        lines.append(line)
+    return lines
+
+
+def register():
+    bpy.utils.register_class(POISE_PT_main)
+
+
+def unregister():
+    bpy.utils.unregister_class(POISE_PT_main)

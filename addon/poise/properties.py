@@ -1,0 +1,71 @@
+"""Data the add-on stores in the scene: the rig <-> COM empty link, the last
+bake's figures (Object.poise) and the panel's bake settings (Scene.poise)."""
+
+import bpy
+from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty,
+                       PointerProperty, StringProperty)
+
+START_POSES = (
+    ('STANDING', "Standing", "Start from the model's standing pose under the first COM sample"),
+    ('CURRENT', "Current action", "Start from the armature's current action just before "
+                                  "the first frame"),
+)
+
+
+def _is_empty(_self, obj):
+    return obj.type == 'EMPTY'
+
+
+def _is_armature(_self, obj):
+    return obj.type == 'ARMATURE'
+
+
+class PoiseObjectSettings(bpy.types.PropertyGroup):
+    role: EnumProperty(
+        name="Role",
+        items=(('NONE', "None", ""), ('RIG', "Rig", "A Poise rig armature"),
+               ('COM', "COM", "The centre-of-mass empty that drives a rig")),
+        default='NONE')
+    com_empty: PointerProperty(name="COM empty", type=bpy.types.Object, poll=_is_empty,
+                               description="The empty whose path this rig follows")
+    armature: PointerProperty(name="Armature", type=bpy.types.Object, poll=_is_armature,
+                              description="The rig this COM empty drives")
+    # The last bake (on the armature).
+    has_bake: BoolProperty(default=False)
+    bake_frames: IntProperty(name="Frames")
+    bake_seconds: FloatProperty(name="Time", unit='TIME_ABSOLUTE')
+    com_error_mean_cm: FloatProperty(name="COM error mean (cm)")
+    com_error_max_cm: FloatProperty(name="COM error max (cm)")
+    foot_skate_cm_s: FloatProperty(name="Foot skating (cm/s)")
+    clamped_com_frames: IntProperty(name="Clamped COM frames")
+    bake_action: StringProperty(name="Action")
+
+
+class PoiseSceneSettings(bpy.types.PropertyGroup):
+    model_path: StringProperty(
+        name="Model", subtype='FILE_PATH',
+        description="Model file (.pmdl); empty: the model shipped with the add-on")
+    start_pose: EnumProperty(name="Start pose", items=START_POSES, default='STANDING')
+    use_scene_range: BoolProperty(name="Scene range", default=True,
+                                  description="Bake the scene's frame range")
+    frame_start: IntProperty(name="Start", default=1, min=0)
+    frame_end: IntProperty(name="End", default=250, min=0)
+    foot_locking: BoolProperty(name="Foot locking", default=True,
+                               description="Pin planted feet (models that predict contacts)")
+
+
+_CLASSES = (PoiseObjectSettings, PoiseSceneSettings)
+
+
+def register():
+    for cls in _CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.Object.poise = PointerProperty(type=PoiseObjectSettings)
+    bpy.types.Scene.poise = PointerProperty(type=PoiseSceneSettings)
+
+
+def unregister():
+    del bpy.types.Scene.poise
+    del bpy.types.Object.poise
+    for cls in reversed(_CLASSES):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,89 @@
+"""Shared by the blend tests: argument parsing, enabling the add-on from the
+checkout, scene building and assertions. Tests run as
+
+    blender -b --factory-startup --python-exit-code 1 --python TEST -- [--model PATH]
+        [--native-required] [--addon-dir DIR]
+"""
+
+import argparse
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+
+
+def parse_args(extra=None):
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--addon-dir", default=os.path.join(REPO, "addon"))
+    parser.add_argument("--model", default=os.path.join(REPO, "models", "poise_default.pmdl"))
+    parser.add_argument("--native-required", action="store_true",
+                        help="fail (not skip) when the native module cannot be loaded")
+    if extra:
+        extra(parser)
+    return parser.parse_args(argv)
+
+
+def enable_addon(args):
+    if args.addon_dir not in sys.path:
+        sys.path.insert(0, args.addon_dir)
+    import poise
+    poise.register()
+    return poise
+
+
+def skip(message):
+    print("SKIP: " + message)
+    sys.stdout.flush()
+    sys.exit(0)
+
+
+def require_native(args):
+    from poise import native
+    try:
+        return native.load()
+    except native.NativeModuleError as e:
+        if args.native_required:
+            raise
+        skip(str(e))
+
+
+def require_model(args):
+    if not os.path.exists(args.model):
+        skip("model %s is missing" % args.model)
+    return args.model
+
+
+def check(condition, message):
+    if not condition:
+        raise AssertionError(message)
+
+
+def expect_operator_error(call, fragment):
+    """Runs an operator that must fail with an ERROR report containing `fragment`."""
+    try:
+        result = call()
+    except RuntimeError as e:
+        check(fragment.lower() in str(e).lower(),
+              "expected an error mentioning %r, got %r" % (fragment, str(e)))
+        return str(e)
+    raise AssertionError("expected the operator to fail with %r, it returned %r"
+                         % (fragment, result))
+
+
+def scene_snapshot(scene):
+    """What a failed operator must leave alone: objects and their transforms,
+    their actions, the data-block counts and the current frame."""
+    import bpy
+    objects = {}
+    for obj in scene.objects:
+        anim = obj.animation_data
+        objects[obj.name] = (tuple(round(v, 9) for row in obj.matrix_world for v in row),
+                             anim.action.name if anim and anim.action else None)
+    return {
+        "objects": objects,
+        "actions": sorted(a.name for a in bpy.data.actions),
+        "armatures": len(bpy.data.armatures),
+        "frame": scene.frame_current,
+    }

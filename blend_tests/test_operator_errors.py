@@ -1,0 +1,147 @@
+"""Every operator's poll, and every error path: a report, CANCELLED, scene unchanged."""
+
+import json
+import os
+import sys
+import tempfile
+
+import bpy
+
+sys.path.insert(0, os.path.dirname(__file__))
+import poise_test_support as support  # noqa: E402
+
+
+def test_polls():
+    ops = bpy.ops.poise
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    support.check(ops.add_com_rig.poll(), "add_com_rig must poll in object mode")
+    support.check(ops.import_bvh.poll(), "import_bvh must poll in object mode")
+    support.check(not ops.bake.poll(), "bake must not poll without an active object")
+    support.check(not ops.extract_com.poll(), "extract_com must not poll without an armature")
+    mesh = bpy.data.objects.new("Mesh", bpy.data.meshes.new("Mesh"))
+    bpy.context.collection.objects.link(mesh)
+    bpy.context.view_layer.objects.active = mesh
+    support.check(not ops.bake.poll(), "bake must not poll on a mesh")
+    support.check(not ops.extract_com.poll(), "extract_com must not poll on a mesh")
+    bpy.ops.object.mode_set(mode='EDIT')
+    support.check(not ops.add_com_rig.poll(), "add_com_rig must not poll in edit mode")
+    support.check(not ops.import_bvh.poll(), "import_bvh must not poll in edit mode")
+    bpy.ops.object.mode_set(mode='OBJECT')
+    bpy.data.objects.remove(mesh)
+
+
+def failing(call, fragment):
+    """The operator fails with `fragment` in its report and changes nothing."""
+    scene = bpy.context.scene
+    before = support.scene_snapshot(scene)
+    message = support.expect_operator_error(call, fragment)
+    after = support.scene_snapshot(scene)
+    support.check(before == after, "a failed operator changed the scene (%s):\n%r\n%r"
+                  % (message, before, after))
+    print("  ok: " + message)
+
+
+def test_native_mismatch(args):
+    """A module built for another Python is refused with the rebuild command."""
+    from poise import native
+    saved = (native._module, native.BUILD_RECORD)
+    with tempfile.TemporaryDirectory() as tmp:
+        record = os.path.join(tmp, "_poise_build.json")
+        with open(record, "w") as f:
+            json.dump({"python": "3.10", "ext_suffix": ".cpython-310-x86_64-linux-gnu.so",
+                       "platform": sys.platform}, f)
+        native._module, native.BUILD_RECORD = None, record
+        try:
+            message = failing(lambda: bpy.ops.poise.add_com_rig(), "Python 3.10")
+            try:
+                native.load()
+            except native.NativeModuleError as e:
+                support.check("cmake --build" in str(e) and "POISE_PYTHON" in str(e),
+                              "no rebuild command in %r" % str(e))
+            native.BUILD_RECORD = os.path.join(tmp, "missing.json")
+            failing(lambda: bpy.ops.poise.add_com_rig(), "not built")
+        finally:
+            native._module, native.BUILD_RECORD = saved
+    del message
+    problems = native.check_build_record(
+        {"python": "3.11", "ext_suffix": ".so", "platform": "win32"}, python="3.11",
+        suffixes=[".cpython-311-x86_64-linux-gnu.so"], platform="linux")
+    support.check(len(problems) == 2, "expected suffix and platform problems: %r" % problems)
+
+
+def key_empty(empty, frames):
+    for i, frame in enumerate(frames):
+        empty.location = (0.0, -0.1 * i, 0.9)
+        empty.keyframe_insert("location", frame=frame)
+    bpy.context.scene.frame_set(bpy.context.scene.frame_current)  # evaluate the keys
+
+
+def test_bake_errors(args):
+    ops = bpy.ops.poise
+    scene = bpy.context.scene
+    bpy.ops.poise.add_com_rig()
+    empty = bpy.context.active_object
+    armature = empty.poise.armature
+    support.check(armature is not None and armature.poise.com_empty == empty,
+                  "add_com_rig must link the armature and its empty")
+
+    bpy.context.view_layer.objects.active = empty
+    failing(lambda: ops.bake(), "not animated")
+    key_empty(empty, [1, 10])
+
+    scene.frame_start, scene.frame_end = 5, 5
+    failing(lambda: ops.bake(), "at least")
+    failing(lambda: ops.bake(use_scene_range=False, frame_start=9, frame_end=3), "at least")
+    scene.frame_start, scene.frame_end = 1, 10
+
+    failing(lambda: ops.bake(model_path="/nonexistent/model.pmdl"), "missing")
+    with tempfile.NamedTemporaryFile(suffix=".pmdl", delete=False) as f:
+        f.write(b"not a model at all")
+    try:
+        failing(lambda: ops.bake(model_path=f.name), "model")
+    finally:
+        os.unlink(f.name)
+    failing(lambda: ops.bake(start_pose='CURRENT', model_path=args.model)
+            if os.path.exists(args.model) else ops.bake(model_path="/nonexistent.pmdl"),
+            "action" if os.path.exists(args.model) else "missing")
+
+    # An armature without its COM empty.
+    armature.poise.com_empty = None
+    bpy.context.view_layer.objects.active = armature
+    failing(lambda: ops.bake(), "no COM empty")
+    armature.poise.com_empty = empty
+
+    # Extract COM without an action.
+    failing(lambda: ops.extract_com(), "no action")
+    # An armature that is not a rig.
+    other = bpy.data.objects.new("NotARig", bpy.data.armatures.new("NotARig"))
+    scene.collection.objects.link(other)
+    bpy.context.view_layer.objects.active = other
+    failing(lambda: ops.bake(), "not a Poise rig")
+    failing(lambda: ops.extract_com(), "not a Poise rig")
+
+
+def test_import_errors():
+    ops = bpy.ops.poise
+    failing(lambda: ops.import_bvh(filepath="/nonexistent/walk.bvh"), "walk.bvh")
+    with tempfile.NamedTemporaryFile("w", suffix=".bvh", delete=False) as f:
+        f.write("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition\n")
+    try:
+        failing(lambda: ops.import_bvh(filepath=f.name), f.name)
+    finally:
+        os.unlink(f.name)
+
+
+def main():
+    args = support.parse_args()
+    support.enable_addon(args)
+    test_polls()
+    test_native_mismatch(args)
+    support.require_native(args)
+    test_bake_errors(args)
+    test_import_errors()
+    print("OK: operator polls and error paths")
+
+
+main()

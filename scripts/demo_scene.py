@@ -1,0 +1,88 @@
+"""The scripted 6 s scene of issue 4, shared by the demo, the blend tests and
+the bake benchmark.
+
+The COM empty walks 3 m forward (-Y, the rig's facing) at about 1.2 m/s,
+stops for 1 s, then walks on while lowering the COM by 25 cm into a crouch.
+"""
+
+import math
+
+import bpy
+import numpy as np
+
+CRUISE_SPEED = 1.2   # m/s
+RAMP = 0.4           # s to reach or leave the cruise speed
+FIRST_WALK_END = 2.9  # s: 1.2 * (2.9 - 0.4) = 3 m
+STOP_END = 3.9        # s: one second standing still
+CROUCH_DEPTH = 0.25   # m
+CROUCH_TIME = (3.9, 5.0)
+DURATION = 6.0        # s
+KEY_INTERVAL = 0.2    # s between the empty's keys, as an animator would set them
+
+
+def _smoothstep(x):
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def speed(t):
+    """Forward speed (m/s) at time t (s)."""
+    t = np.asarray(t, dtype=float)
+    first = CRUISE_SPEED * np.minimum(_smoothstep(t / RAMP),
+                                      _smoothstep((FIRST_WALK_END - t) / RAMP))
+    first = np.where(t < FIRST_WALK_END, first, 0.0)
+    second = np.where(t > STOP_END, CRUISE_SPEED * _smoothstep((t - STOP_END) / RAMP), 0.0)
+    return first + second
+
+
+def path(t, start, step=1.0 / 600.0):
+    """COM positions (N, 3) at times t, starting at `start` (3,)."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    fine = np.arange(0.0, max(t.max(), 0.0) + 2 * step, step)
+    distance = np.concatenate([[0.0], np.cumsum(0.5 * (speed(fine[1:]) + speed(fine[:-1])) * step)])
+    forward = np.interp(t, fine, distance)
+    lower = CROUCH_DEPTH * _smoothstep((t - CROUCH_TIME[0]) / (CROUCH_TIME[1] - CROUCH_TIME[0]))
+    out = np.tile(np.asarray(start, dtype=float), (len(t), 1))
+    out[:, 1] -= forward
+    out[:, 2] -= lower
+    return out
+
+
+def key_path(empty, scene, start, duration=DURATION, key_interval=KEY_INTERVAL):
+    """Keys the empty along the path (Bezier keys every key_interval seconds,
+    written in bulk) and sets the scene range to cover `duration`."""
+    fps = scene.render.fps / scene.render.fps_base
+    times = np.arange(0.0, duration + 1e-9, key_interval)
+    if times[-1] < duration - 1e-9:
+        times = np.append(times, duration)
+    points = path(times, start)
+    frames = scene.frame_start + times * fps
+    anim = empty.animation_data or empty.animation_data_create()
+    anim.action = bpy.data.actions.new(empty.name + "Path")
+    for i in range(3):
+        fc = anim.action.fcurves.new("location", index=i, action_group="Object Transforms")
+        fc.keyframe_points.add(len(frames))
+        co = np.empty(2 * len(frames))
+        co[0::2] = frames
+        co[1::2] = points[:, i]
+        fc.keyframe_points.foreach_set("co", co)
+        fc.update()
+    scene.frame_end = scene.frame_start + int(math.ceil(duration * fps - 1e-6))
+    return frames
+
+
+def build(context, fps=30, duration=DURATION, model_path=""):
+    """A clean scene at `fps` with the COM rig and its keyed empty; returns
+    (armature, empty)."""
+    scene = context.scene
+    for obj in list(scene.objects):
+        if obj.type in {'MESH', 'ARMATURE', 'EMPTY'}:
+            bpy.data.objects.remove(obj)
+    scene.render.fps, scene.render.fps_base = int(fps), 1.0
+    scene.frame_start = 1
+    scene.frame_set(1)
+    bpy.ops.poise.add_com_rig(model_path=model_path)
+    empty = context.view_layer.objects.active
+    armature = empty.poise.armature
+    key_path(empty, scene, np.array(empty.location), duration=duration)
+    return armature, empty
