@@ -1,0 +1,137 @@
+// Whole-clip operations: mirroring and putting a clip on the floor.
+
+#include "poise/clip_ops.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "poise/center_of_mass.h"
+#include "poise/kinematics.h"
+
+namespace poise {
+namespace {
+
+using V = Eigen::Vector3d;
+
+Eigen::Quaterniond SmallRotation(std::mt19937* rng, double max_radians) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const V axis = V(u(*rng), u(*rng), u(*rng)).normalized();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(max_radians * u(*rng), axis));
+}
+
+// A clip of random plausible poses on a deliberately asymmetric skeleton.
+RigClip RandomClip(int frames, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  RigClip clip;
+  clip.skeleton = DefaultRigSkeleton();
+  clip.skeleton.offsets[kLeftForeArm].x() += 0.03;  // left and right differ
+  clip.skeleton.end_offsets[kRightFoot].y() -= 0.02;
+  for (int f = 0; f < frames; ++f) {
+    RigPose pose;
+    pose.root_position = {u(rng), u(rng), 0.9 + 0.1 * u(rng)};
+    for (auto& q : pose.local_rotations) q = SmallRotation(&rng, 0.8);
+    clip.poses.push_back(pose);
+  }
+  return clip;
+}
+
+V Mirror(const V& v) { return {-v.x(), v.y(), v.z()}; }
+
+TEST(MirrorClip, EmptyClipStaysEmpty) {
+  RigClip clip;
+  clip.skeleton = DefaultRigSkeleton();
+  EXPECT_EQ(MirrorClip(clip).frame_count(), 0);
+}
+
+TEST(MirrorClip, TwiceIsIdentity) {
+  const RigClip clip = RandomClip(10, 1);
+  const RigClip twice = MirrorClip(MirrorClip(clip));
+  ASSERT_EQ(twice.frame_count(), clip.frame_count());
+  for (int j = 0; j < kRigJointCount; ++j) {
+    EXPECT_LT((twice.skeleton.offsets[j] - clip.skeleton.offsets[j]).norm(), 1e-15);
+    EXPECT_LT((twice.skeleton.end_offsets[j] - clip.skeleton.end_offsets[j]).norm(), 1e-15);
+  }
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    EXPECT_LT((twice.poses[f].root_position - clip.poses[f].root_position).norm(), 1e-15);
+    for (int j = 0; j < kRigJointCount; ++j) {
+      EXPECT_LT(twice.poses[f].local_rotations[j].angularDistance(clip.poses[f].local_rotations[j]),
+                1e-12);
+    }
+  }
+}
+
+TEST(MirrorClip, EveryJointLandsOnTheMirrorImageOfItsPartner) {
+  const RigClip clip = RandomClip(10, 2);
+  const RigClip mirrored = MirrorClip(clip);
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    const RigGlobalPose a = ForwardKinematics(clip.skeleton, clip.poses[f]);
+    const RigGlobalPose b = ForwardKinematics(mirrored.skeleton, mirrored.poses[f]);
+    for (int j = 0; j < kRigJointCount; ++j) {
+      const int m = RigMirror(j);
+      EXPECT_LT((b.joint_positions[m] - Mirror(a.joint_positions[j])).norm(), 1e-12)
+          << RigJointName(j);
+      EXPECT_LT((b.tail_positions[m] - Mirror(a.tail_positions[j])).norm(), 1e-12)
+          << RigJointName(j);
+    }
+  }
+}
+
+TEST(MirrorClip, ComOfTheMirroredClipIsTheMirroredCom) {
+  const RigClip clip = RandomClip(20, 3);
+  const auto com = CenterOfMassTrack(clip);
+  const auto mirrored = CenterOfMassTrack(MirrorClip(clip));
+  ASSERT_EQ(com.size(), mirrored.size());
+  for (size_t f = 0; f < com.size(); ++f) {
+    EXPECT_LT((mirrored[f] - Mirror(com[f])).norm(), 1e-12) << f;
+  }
+}
+
+TEST(LowestFootHeights, RestPoseOfTheDefaultRigStandsOnTheFloor) {
+  RigClip clip;
+  clip.skeleton = DefaultRigSkeleton();
+  RigPose rest;
+  rest.root_position = clip.skeleton.offsets[kHips];
+  clip.poses = {rest, rest};
+  const auto h = LowestFootHeights(clip);
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_NEAR(h[0], 0.0, 1e-12);  // the toe tips: 0.95 - 0.07 - 0.42 - 0.40 - 0.06
+  EXPECT_NEAR(FloorHeight(clip), 0.0, 1e-12);
+}
+
+TEST(PutOnFloor, PutsThe5thPercentileLowestFootPointAtZero) {
+  RigClip clip = RandomClip(60, 4);
+  for (RigPose& pose : clip.poses) pose.root_position.z() += 0.37;
+  // The lowest of ankles and toe tips per frame, computed here from FK.
+  auto lowest = [](const RigClip& c) {
+    std::vector<double> h;
+    for (const RigPose& pose : c.poses) {
+      const RigGlobalPose g = ForwardKinematics(c.skeleton, pose);
+      h.push_back(std::min({g.joint_positions[kLeftFoot].z(), g.tail_positions[kLeftFoot].z(),
+                            g.joint_positions[kRightFoot].z(), g.tail_positions[kRightFoot].z()}));
+    }
+    std::sort(h.begin(), h.end());
+    return h;
+  };
+  const std::vector<double> before = lowest(clip);
+  const RigClip original = clip;
+  PutOnFloor(&clip);
+  const std::vector<double> after = lowest(clip);
+  // 60 frames: the 5th percentile is the 4th lowest (index 60 / 20 = 3).
+  EXPECT_NEAR(after[3], 0.0, 1e-12);
+  EXPECT_LT(after[2], 0.0);
+  EXPECT_GT(after[4], 0.0);
+  EXPECT_NEAR(FloorHeight(clip), 0.0, 1e-12);
+  // Only a vertical shift of the whole clip.
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    const V d = clip.poses[f].root_position - original.poses[f].root_position;
+    EXPECT_NEAR(d.x(), 0.0, 1e-15);
+    EXPECT_NEAR(d.y(), 0.0, 1e-15);
+    EXPECT_NEAR(d.z(), -before[3], 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace poise
