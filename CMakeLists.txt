@@ -45,3 +45,25 @@ endif()
 if(POISE_WITH_TESTS)
   add_subdirectory(blend_tests)
 endif()
+
+if(POISE_WITH_TESTS)
+  # A bounded fuzz run of the BVH parser (own clang build in build-fuzz/).
+  find_program(POISE_CLANGXX clang++)
+  if(POISE_CLANGXX)
+    add_test(NAME bvh_fuzz_30s COMMAND ${PROJECT_SOURCE_DIR}/scripts/run_fuzz.sh 30)
+    set_tests_properties(bvh_fuzz_30s PROPERTIES LABELS fuzz TIMEOUT 600 RUN_SERIAL TRUE)
+  endif()
+  # C++ formatting is part of the tests (.clang-format: Google, 100 columns).
+  find_program(POISE_CLANG_FORMAT clang-format)
+  if(POISE_CLANG_FORMAT)
+    file(GLOB_RECURSE _poise_cxx ${PROJECT_SOURCE_DIR}/native/*.cpp ${PROJECT_SOURCE_DIR}/native/*.h)
+    add_test(NAME clang_format COMMAND ${POISE_CLANG_FORMAT} --dry-run --Werror ${_poise_cxx})
+  endif()
+  # PEP 8 for the add-on, the Blender tests and the scripts (100 columns).
+  execute_process(COMMAND ${POISE_PYTHON} -m pycodestyle --version
+                  RESULT_VARIABLE _no_pycodestyle OUTPUT_QUIET ERROR_QUIET)
+  if(NOT _no_pycodestyle)
+    add_test(NAME pep8 COMMAND ${POISE_PYTHON} -m pycodestyle --max-line-length=100
+             ${PROJECT_SOURCE_DIR}/addon ${PROJECT_SOURCE_DIR}/blend_tests ${PROJECT_SOURCE_DIR}/scripts)
+  endif()
+endif()

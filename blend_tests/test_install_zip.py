@@ -17,8 +17,8 @@ def main():
     if not os.path.exists(args.zip):
         support.skip("%s is not built (cmake --build build --target addon_zip)" % args.zip)
     user_scripts = os.environ.get("BLENDER_USER_SCRIPTS")
-    support.check(bool(user_scripts) and not os.path.exists(os.path.join(user_scripts, "addons",
-                                                                      "poise")),
+    installed = os.path.join(user_scripts or "", "addons", "poise")
+    support.check(bool(user_scripts) and not os.path.exists(installed),
                   "set BLENDER_USER_SCRIPTS to an empty scratch folder: this test installs "
                   "into it")
     os.makedirs(os.path.join(user_scripts, "addons"), exist_ok=True)

@@ -364,4 +364,3 @@ def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene
     for line in clip["report"].splitlines()[1:]:
         report('INFO', line.strip())
     return armature
-

@@ -47,10 +47,8 @@ std::string LargestBvhUnder(const fs::path& dir) {
 
 std::string DefaultCorpusFile() {
   // native/bench/<this file> -> repository root -> ../shared/mocap
-  const fs::path repo =
-      fs::path(__FILE__).parent_path().parent_path().parent_path();
-  for (const fs::path& dir :
-       {repo / ".." / "shared" / "mocap", fs::path("/work/shared/mocap")}) {
+  const fs::path repo = fs::path(__FILE__).parent_path().parent_path().parent_path();
+  for (const fs::path& dir : {repo / ".." / "shared" / "mocap", fs::path("/work/shared/mocap")}) {
     const std::string found = LargestBvhUnder(dir);
     if (!found.empty()) return found;
   }
@@ -88,8 +86,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot open %s\n", path.c_str());
     return 1;
   }
-  const std::string text((std::istreambuf_iterator<char>(in)),
-                         std::istreambuf_iterator<char>());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 
   std::vector<double> seconds;
   std::size_t frames = 0;
@@ -109,8 +106,7 @@ int main(int argc, char** argv) {
   const double median = seconds[seconds.size() / 2];
   const double mb = static_cast<double>(text.size()) / 1e6;
   std::printf("file:   %s\n", path.c_str());
-  std::printf("size:   %zu bytes (%.2f MB), %zu frames\n", text.size(), mb,
-              frames);
+  std::printf("size:   %zu bytes (%.2f MB), %zu frames\n", text.size(), mb, frames);
   std::printf("runs:   %d\n", kRuns);
   std::printf("median: %.3f ms\n", median * 1e3);
   std::printf("min:    %.3f ms\n", seconds.front() * 1e3);

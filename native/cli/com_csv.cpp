@@ -13,7 +13,8 @@ std::vector<Eigen::Vector3d> ReadComCsv(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open the COM file");
   std::string line;
   int line_number = 1;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file, expected header frame,x,y,z");
+  if (!std::getline(in, line))
+    throw std::runtime_error(path + ": empty file, expected header frame,x,y,z");
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != "frame,x,y,z") {
     throw std::runtime_error(path + ":1: expected the header 'frame,x,y,z', got '" + line + "'");
@@ -32,11 +33,15 @@ std::vector<Eigen::Vector3d> ReadComCsv(const std::string& path) {
       if (count == 4) throw std::runtime_error(where + "expected 4 values (frame,x,y,z), got more");
       char* end = nullptr;
       values[count] = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0') throw std::runtime_error(where + "'" + cell + "' is not a number");
-      if (!std::isfinite(values[count])) throw std::runtime_error(where + "'" + cell + "' is not finite");
+      if (cell.empty() || *end != '\0')
+        throw std::runtime_error(where + "'" + cell + "' is not a number");
+      if (!std::isfinite(values[count]))
+        throw std::runtime_error(where + "'" + cell + "' is not finite");
       ++count;
     }
-    if (count != 4) throw std::runtime_error(where + "expected 4 values (frame,x,y,z), got " + std::to_string(count));
+    if (count != 4)
+      throw std::runtime_error(where + "expected 4 values (frame,x,y,z), got " +
+                               std::to_string(count));
     if (static_cast<long>(values[0]) != static_cast<long>(path_points.size())) {
       throw std::runtime_error(where + "expected frame " + std::to_string(path_points.size()) +
                                ", got " + std::to_string(static_cast<long>(values[0])) +

@@ -11,33 +11,42 @@
 namespace poise::cli {
 
 void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
-  CLI::App* app = root.add_subcommand(
-      "com", "Write the rig's centre of mass per frame (30 fps) as CSV: frame,x,y,z in metres, Blender axes (Z up), floor at z = 0");
+  CLI::App* app = root.add_subcommand("com",
+                                      "Write the rig's centre of mass per frame (30 fps) as CSV: "
+                                      "frame,x,y,z in metres, Blender axes (Z up), floor at z = 0");
   struct Args {
     std::string input, output;
     SourceOptions source;
   };
   auto args = std::make_shared<Args>();
-  app->add_option("IN", args->input, "source or rig BVH file")->required()->check(CLI::ExistingFile);
+  app->add_option("IN", args->input, "source or rig BVH file")
+      ->required()
+      ->check(CLI::ExistingFile);
   app->add_option("-o,--output", args->output, "CSV file to write")->required();
   args->source.AddTo(app);
   commands->push_back({app, [args] {
-    RetargetResult result = LoadRigClip(args->input, args->source.ToRetargetOptions());
-    // Poise's floor is z = 0: the clip stands on it (its 5th-percentile
-    // lowest foot point), as it does for training and in Blender.
-    const double floor = FloorHeight(result.clip);
-    PutOnFloor(&result.clip);
-    const auto track = CenterOfMassTrack(result.clip);
-    std::unique_ptr<FILE, int (*)(FILE*)> out(std::fopen(args->output.c_str(), "w"), std::fclose);
-    if (!out) throw std::runtime_error(args->output + ": cannot open for writing");
-    std::fprintf(out.get(), "frame,x,y,z\n");
-    for (size_t f = 0; f < track.size(); ++f) {
-      std::fprintf(out.get(), "%zu,%.6f,%.6f,%.6f\n", f, track[f].x(), track[f].y(), track[f].z());
-    }
-    if (std::ferror(out.get())) throw std::runtime_error(args->output + ": write failed");
-    std::cerr << "wrote " << args->output << " (" << track.size() << " frames at 30 fps; clip moved "
-              << -floor << " m vertically to stand on z = 0)\n";
-  }});
+                         RetargetResult result =
+                             LoadRigClip(args->input, args->source.ToRetargetOptions());
+                         // Poise's floor is z = 0: the clip stands on it (its 5th-percentile
+                         // lowest foot point), as it does for training and in Blender.
+                         const double floor = FloorHeight(result.clip);
+                         PutOnFloor(&result.clip);
+                         const auto track = CenterOfMassTrack(result.clip);
+                         std::unique_ptr<FILE, int (*)(FILE*)> out(
+                             std::fopen(args->output.c_str(), "w"), std::fclose);
+                         if (!out)
+                           throw std::runtime_error(args->output + ": cannot open for writing");
+                         std::fprintf(out.get(), "frame,x,y,z\n");
+                         for (size_t f = 0; f < track.size(); ++f) {
+                           std::fprintf(out.get(), "%zu,%.6f,%.6f,%.6f\n", f, track[f].x(),
+                                        track[f].y(), track[f].z());
+                         }
+                         if (std::ferror(out.get()))
+                           throw std::runtime_error(args->output + ": write failed");
+                         std::cerr << "wrote " << args->output << " (" << track.size()
+                                   << " frames at 30 fps; clip moved " << -floor
+                                   << " m vertically to stand on z = 0)\n";
+                       }});
 }
 
 }  // namespace poise::cli

@@ -11,58 +11,67 @@
 namespace poise::cli {
 
 void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
-  CLI::App* app = root.add_subcommand("generate", "Generate a rig clip (BVH) from a COM path (CSV)");
+  CLI::App* app =
+      root.add_subcommand("generate", "Generate a rig clip (BVH) from a COM path (CSV)");
   struct Args {
     std::string com, output, model, seed, teacher, units = "cm";
     bool no_foot_locking = false;
   };
   auto a = std::make_shared<Args>();
-  app->add_option("--com", a->com, "COM path: frame,x,y,z (30 fps, metres, Z up)")->required()->check(CLI::ExistingFile);
+  app->add_option("--com", a->com, "COM path: frame,x,y,z (30 fps, metres, Z up)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app->add_option("-o,--output", a->output, "rig BVH to write")->required();
   app->add_option("--model", a->model, "model file (default: the shipped model)");
-  app->add_option("--seed", a->seed, "BVH whose first H frames are the starting history")->check(CLI::ExistingFile);
-  app->add_option("--teacher", a->teacher, "ground-truth BVH fed as history every frame (paper's setting 1)")
+  app->add_option("--seed", a->seed, "BVH whose first H frames are the starting history")
+      ->check(CLI::ExistingFile);
+  app->add_option("--teacher", a->teacher,
+                  "ground-truth BVH fed as history every frame (paper's setting 1)")
       ->check(CLI::ExistingFile);
   app->add_option("--units", a->units, "length unit of the written file: cm (default) or m")
       ->check(CLI::IsMember({"cm", "m"}));
   app->add_flag("--no-foot-locking", a->no_foot_locking, "do not pin planted feet");
   commands->push_back({app, [a] {
-    const std::shared_ptr<const Model> model = Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
-    const std::vector<Eigen::Vector3d> com = ReadComCsv(a->com);
-    GeneratorOptions options;
-    options.foot_locking = !a->no_foot_locking;
-    RigClip out;
-    out.skeleton = model->skeleton();
-    GeneratorStats stats;
-    if (!a->teacher.empty()) {
-      RigClip truth = LoadRigClip(a->teacher).clip;
-      PutOnFloor(&truth);
-      MotionGenerator generator(model, options);
-      for (int f = 0; f < static_cast<int>(com.size()); ++f) {
-        const int last = std::min(f, truth.frame_count()) ;
-        std::vector<RigPose> history(truth.poses.begin(), truth.poses.begin() + std::max(1, last));
-        generator.Reset(history);
-        out.poses.push_back(generator.Step(com, f));
-      }
-      stats = generator.stats();
-    } else {
-      std::vector<RigPose> seed;
-      if (!a->seed.empty()) {
-        RigClip seed_clip = LoadRigClip(a->seed).clip;
-        PutOnFloor(&seed_clip);
-        const int h = std::min(model->history(), seed_clip.frame_count());
-        seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
-      }
-      out.poses = GenerateMotion(model, com, seed, options, {}, &stats);
-    }
-    WriteBvh(RigClipToBvh(out, *ParseLengthUnit(a->units)), a->output);
-    double mean = 0, max = 0;
-    ComTrackingError(out, com, &mean, &max);
-    std::cerr << "wrote " << a->output << ": " << out.frame_count() << " frames; COM tracking mean "
-              << mean * 100 << " cm, max " << max * 100 << " cm; foot skating "
-              << FootSkatingCmPerS(out) << " cm/s; " << stats.clamped_com_frames
-              << " COM jumps clamped, " << stats.non_finite_frames << " non-finite predictions replaced\n";
-  }});
+                         const std::shared_ptr<const Model> model =
+                             Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
+                         const std::vector<Eigen::Vector3d> com = ReadComCsv(a->com);
+                         GeneratorOptions options;
+                         options.foot_locking = !a->no_foot_locking;
+                         RigClip out;
+                         out.skeleton = model->skeleton();
+                         GeneratorStats stats;
+                         if (!a->teacher.empty()) {
+                           RigClip truth = WithoutTwist(LoadRigClip(a->teacher).clip);
+                           PutOnFloor(&truth);
+                           MotionGenerator generator(model, options);
+                           for (int f = 0; f < static_cast<int>(com.size()); ++f) {
+                             const int last = std::min(f, truth.frame_count());
+                             std::vector<RigPose> history(truth.poses.begin(),
+                                                          truth.poses.begin() + std::max(1, last));
+                             generator.Reset(history);
+                             out.poses.push_back(generator.Step(com, f));
+                           }
+                           stats = generator.stats();
+                         } else {
+                           std::vector<RigPose> seed;
+                           if (!a->seed.empty()) {
+                             RigClip seed_clip = WithoutTwist(LoadRigClip(a->seed).clip);
+                             PutOnFloor(&seed_clip);
+                             const int h = std::min(model->history(), seed_clip.frame_count());
+                             seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
+                           }
+                           out.poses = GenerateMotion(model, com, seed, options, {}, &stats);
+                         }
+                         WriteBvh(RigClipToBvh(out, *ParseLengthUnit(a->units)), a->output);
+                         double mean = 0, max = 0;
+                         ComTrackingError(out, com, &mean, &max);
+                         std::cerr << "wrote " << a->output << ": " << out.frame_count()
+                                   << " frames; COM tracking mean " << mean * 100 << " cm, max "
+                                   << max * 100 << " cm; foot skating " << FootSkatingCmPerS(out)
+                                   << " cm/s; " << stats.clamped_com_frames
+                                   << " COM jumps clamped, " << stats.non_finite_frames
+                                   << " non-finite predictions replaced\n";
+                       }});
 }
 
 }  // namespace poise::cli

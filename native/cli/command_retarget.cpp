@@ -7,7 +7,8 @@
 namespace poise::cli {
 
 void AddRetargetCommand(CLI::App& root, std::vector<Command>* commands) {
-  CLI::App* app = root.add_subcommand("retarget", "Put a BVH clip on the 15-joint rig at 30 fps, written as BVH (Y up)");
+  CLI::App* app = root.add_subcommand(
+      "retarget", "Put a BVH clip on the 15-joint rig at 30 fps, written as BVH (Y up)");
   struct Args {
     std::string input, output, units = "cm";
     SourceOptions source;
@@ -18,13 +19,14 @@ void AddRetargetCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_option("--units", args->units, "length unit of the written file: cm (default) or m")
       ->check(CLI::IsMember({"cm", "m"}));
   args->source.AddTo(app);
-  commands->push_back({app, [args] {
-    const RetargetResult result = LoadRigClip(args->input, args->source.ToRetargetOptions());
-    WriteBvh(RigClipToBvh(result.clip, *ParseLengthUnit(args->units)), args->output);
-    PrintRetargetSummary(std::cerr, result.report);
-    std::cerr << "wrote " << args->output << " (" << result.clip.frame_count() << " frames, "
-              << args->units << ")\n";
-  }});
+  commands->push_back(
+      {app, [args] {
+         const RetargetResult result = LoadRigClip(args->input, args->source.ToRetargetOptions());
+         WriteBvh(RigClipToBvh(result.clip, *ParseLengthUnit(args->units)), args->output);
+         PrintRetargetSummary(std::cerr, result.report);
+         std::cerr << "wrote " << args->output << " (" << result.clip.frame_count() << " frames, "
+                   << args->units << ")\n";
+       }});
 }
 
 }  // namespace poise::cli

@@ -6,26 +6,35 @@
 namespace poise::cli {
 
 void AddTrainCommand(CLI::App& root, std::vector<Command>* commands) {
-  CLI::App* app = root.add_subcommand("train", "Train a model on folders of BVH files (LibTorch, CPU)");
+  CLI::App* app =
+      root.add_subcommand("train", "Train a model on folders of BVH files (LibTorch, CPU)");
   auto o = std::make_shared<TrainingOptions>();
   app->add_option("DIR", o->folders, "folders (or files) of BVH clips, any supported skeleton")
-      ->required()->check(CLI::ExistingPath);
-  app->add_option("-o,--output", o->output, "model file to write (OUTPUT.ckpt: resumable state)")->required();
+      ->required()
+      ->check(CLI::ExistingPath);
+  app->add_option("-o,--output", o->output, "model file to write (OUTPUT.ckpt: resumable state)")
+      ->required();
   app->add_option("--preset", o->preset, "network: poise (default) or paper")
       ->check(CLI::IsMember({"poise", "paper"}));
-  app->add_option("--epochs", o->epochs, "epochs (default: the preset's)")->check(CLI::PositiveNumber);
+  app->add_option("--epochs", o->epochs, "epochs (default: the preset's)")
+      ->check(CLI::PositiveNumber);
   app->add_option("--threads", o->threads, "CPU threads (default 2)")->check(CLI::PositiveNumber);
-  app->add_option("--seed", o->seed, "random seed: split, initial weights, sample order (default 1)");
-  app->add_option("--history", o->history, "frames of history H (default 90)")->check(CLI::Range(30, 300));
-  app->add_option("--samples-per-epoch", o->samples_per_epoch, "cap on samples per epoch (default: all)");
+  app->add_option("--seed", o->seed,
+                  "random seed: split, initial weights, sample order (default 1)");
+  app->add_option("--history", o->history,
+                  "frames of history H (default 90, at least 72 for the three convolutions)")
+      ->check(CLI::Range(72, 300));
+  app->add_option("--samples-per-epoch", o->samples_per_epoch,
+                  "cap on samples per epoch (default: all)");
   app->add_flag("--resume", o->resume, "continue from OUTPUT.ckpt");
   app->add_flag("-q,--quiet", o->quiet, "no progress output");
   commands->push_back({app, [o] {
-    const TrainingResult r = Train(*o);
-    std::cout << "wrote " << o->output << " in " << r.seconds << " s: train loss " << r.final_train_loss
-              << ", validation loss " << r.final_validation_loss << " ("
-              << r.validation_clips.size() << " validation clips)\n";
-  }});
+                         const TrainingResult r = Train(*o);
+                         std::cout << "wrote " << o->output << " in " << r.seconds
+                                   << " s: train loss " << r.final_train_loss
+                                   << ", validation loss " << r.final_validation_loss << " ("
+                                   << r.validation_clips.size() << " validation clips)\n";
+                       }});
 }
 
 }  // namespace poise::cli

@@ -1,8 +1,9 @@
 #include "default_model.h"
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
-#include <unistd.h>
 
 namespace poise::cli {
 
@@ -11,7 +12,8 @@ std::string DefaultModelPath() {
   std::error_code error;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
   if (!error) {
-    const auto installed = exe.parent_path().parent_path() / "share" / "poise" / "poise_default.pmdl";
+    const auto installed =
+        exe.parent_path().parent_path() / "share" / "poise" / "poise_default.pmdl";
     if (std::filesystem::exists(installed)) return installed.string();
   }
   return POISE_SOURCE_MODEL;

@@ -21,13 +21,15 @@ RetargetOptions SourceOptions::ToRetargetOptions() const {
   if (!source_units.empty()) {
     options.source_units = ParseLengthUnit(source_units);
     if (!options.source_units) {
-      throw CLI::ValidationError("--source-units", "expected m, cm, mm or in, got '" + source_units + "'");
+      throw CLI::ValidationError("--source-units",
+                                 "expected m, cm, mm or in, got '" + source_units + "'");
     }
   }
   if (root_mode == "absolute") options.root_mode = RootPositionMode::kAbsolute;
   if (root_mode == "offset") options.root_mode = RootPositionMode::kOffsetPlusChannels;
   if (!root_mode.empty() && !options.root_mode) {
-    throw CLI::ValidationError("--root-mode", "expected absolute or offset, got '" + root_mode + "'");
+    throw CLI::ValidationError("--root-mode",
+                               "expected absolute or offset, got '" + root_mode + "'");
   }
   return options;
 }

@@ -28,9 +28,7 @@ namespace {
   std::abort();
 }
 
-bool Same(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
-}
+bool Same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
 
 void CheckSame(const poise::BvhDocument& a, const poise::BvhDocument& b) {
   if (a.joints.size() != b.joints.size()) Die("round trip: joint count");
@@ -43,12 +41,10 @@ void CheckSame(const poise::BvhDocument& a, const poise::BvhDocument& b) {
     for (int i = 0; i < 3; ++i) {
       if (!Same(x.offset[i], y.offset[i])) Die("round trip: OFFSET");
     }
-    if (x.end_site.has_value() != y.end_site.has_value())
-      Die("round trip: End Site");
+    if (x.end_site.has_value() != y.end_site.has_value()) Die("round trip: End Site");
     if (x.end_site) {
       for (int i = 0; i < 3; ++i) {
-        if (!Same((*x.end_site)[i], (*y.end_site)[i]))
-          Die("round trip: End Site OFFSET");
+        if (!Same((*x.end_site)[i], (*y.end_site)[i])) Die("round trip: End Site OFFSET");
       }
     }
   }
@@ -65,8 +61,7 @@ void CheckSame(const poise::BvhDocument& a, const poise::BvhDocument& b) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
-                                      std::size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   poise::BvhDocument doc;
   try {
@@ -76,8 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
   }
   const std::size_t channels = doc.ChannelCount();
   if (doc.joints.empty() || doc.frames.empty()) Die("empty document returned");
-  if (!(doc.frame_time > 0 && doc.frame_time <= 1))
-    Die("frame time out of range");
+  if (!(doc.frame_time > 0 && doc.frame_time <= 1)) Die("frame time out of range");
   for (const auto& row : doc.frames) {
     if (row.size() != channels) Die("row length != ChannelCount()");
   }

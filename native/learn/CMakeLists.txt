@@ -6,8 +6,19 @@ add_library(poise_learn STATIC
   src/dataset.cpp
   src/training.cpp
   src/motion_generator.cpp
+  src/foot_lock.cpp
   src/evaluation.cpp
 )
 target_include_directories(poise_learn PUBLIC include PRIVATE src)
 target_link_libraries(poise_learn PUBLIC poise_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(poise_learn PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+if(POISE_WITH_TESTS)
+  include(GoogleTest)
+  add_executable(learn_test tests/learn_test.cpp)
+  target_link_libraries(learn_test PRIVATE poise_learn GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_include_directories(learn_test PRIVATE src)
+  target_compile_definitions(learn_test PRIVATE
+    POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures")
+  gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 120)
+endif()

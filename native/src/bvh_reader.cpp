@@ -40,14 +40,11 @@ constexpr double kMaxFrameTime = 1.0;         // seconds per frame
 constexpr std::size_t kMaxQuotedToken = 40;   // chars shown in messages
 
 bool IsSpace(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' ||
-         c == '\f';
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
 }
 
 // Whitespace that does not end a line.
-bool IsInlineSpace(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
+bool IsInlineSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
@@ -136,8 +133,7 @@ bool ParseChannel(std::string_view s, BvhChannel* out) {
 
 class Parser {
  public:
-  Parser(std::string_view text, const std::string& source)
-      : text_(text), source_(source) {
+  Parser(std::string_view text, const std::string& source) : text_(text), source_(source) {
     // A UTF-8 byte order mark is not part of the text.
     if (text_.size() >= 3 && text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
   }
@@ -183,8 +179,8 @@ class Parser {
     if (text_[pos_] == '{' || text_[pos_] == '}') {
       ++pos_;
     } else {
-      while (pos_ < text_.size() && !IsSpace(text_[pos_]) &&
-             text_[pos_] != '{' && text_[pos_] != '}') {
+      while (pos_ < text_.size() && !IsSpace(text_[pos_]) && text_[pos_] != '{' &&
+             text_[pos_] != '}') {
         ++pos_;
       }
     }
@@ -196,11 +192,9 @@ class Parser {
     const Token t = Next();
     double v = 0;
     std::string why;
-    if (t.eof())
-      Fail(t.line, std::string("expected ") + what + ", found end of file");
+    if (t.eof()) Fail(t.line, std::string("expected ") + what + ", found end of file");
     if (!ParseDouble(t.text, &v, &why)) {
-      Fail(t.line, std::string("expected ") + what + ", found " +
-                       Quote(t.text) + " (" + why + ")");
+      Fail(t.line, std::string("expected ") + what + ", found " + Quote(t.text) + " (" + why + ")");
     }
     return v;
   }
@@ -214,8 +208,7 @@ class Parser {
   void OpenJoint(const Token& keyword, int parent) {
     const Token name = Next();
     if (name.eof() || name.text == "{" || name.text == "}") {
-      Fail(name.line, "expected a joint name after " +
-                          std::string(keyword.text) + ", found " +
+      Fail(name.line, "expected a joint name after " + std::string(keyword.text) + ", found " +
                           Describe(name));
     }
     if (doc_.joints.size() >= kMaxJoints) {
@@ -223,24 +216,22 @@ class Parser {
                              " joints: not a skeleton this reader accepts");
     }
     if (!names_.insert(name.text).second) {
-      Fail(name.line, "duplicate joint name " + Quote(name.text) +
-                          ": every joint needs a unique name");
+      Fail(name.line,
+           "duplicate joint name " + Quote(name.text) + ": every joint needs a unique name");
     }
     ExpectOpenBrace(keyword);
     BvhJoint joint;
     joint.name = std::string(name.text);
     joint.parent = parent;
     doc_.joints.push_back(std::move(joint));
-    Push({static_cast<int>(doc_.joints.size()) - 1, false, keyword.line, false,
-          false});
+    Push({static_cast<int>(doc_.joints.size()) - 1, false, keyword.line, false, false});
   }
 
   void ExpectOpenBrace(const Token& keyword) {
     const Token brace = Next();
     if (brace.text != "{") {
-      Fail(brace.line, "expected '{' after " + std::string(keyword.text) +
-                           " (line " + std::to_string(keyword.line) +
-                           "), found " + Describe(brace));
+      Fail(brace.line, "expected '{' after " + std::string(keyword.text) + " (line " +
+                           std::to_string(keyword.line) + "), found " + Describe(brace));
     }
   }
 
@@ -262,8 +253,7 @@ class Parser {
         }
         if (EqualsIgnoreCase(t.text, "MOTION")) {
           if (doc_.joints.empty()) {
-            Fail(t.line,
-                 "expected ROOT before MOTION: the HIERARCHY has no joints");
+            Fail(t.line, "expected ROOT before MOTION: the HIERARCHY has no joints");
           }
           motion_line_ = t.line;
           return;
@@ -274,17 +264,14 @@ class Parser {
         Fail(t.line, "expected ROOT or MOTION, found " + Describe(t));
       }
       Block& top = stack_.back();
-      if (t.eof() || EqualsIgnoreCase(t.text, "MOTION") ||
-          EqualsIgnoreCase(t.text, "ROOT")) {
-        Fail(t.line, "unbalanced braces: expected '}' closing " +
-                         JointLabel(top) + " (opened at line " +
-                         std::to_string(top.open_line) + "), found " +
+      if (t.eof() || EqualsIgnoreCase(t.text, "MOTION") || EqualsIgnoreCase(t.text, "ROOT")) {
+        Fail(t.line, "unbalanced braces: expected '}' closing " + JointLabel(top) +
+                         " (opened at line " + std::to_string(top.open_line) + "), found " +
                          Describe(t));
       }
       if (EqualsIgnoreCase(t.text, "OFFSET")) {
         if (top.has_offset) {
-          Fail(t.line, "second OFFSET in " + JointLabel(top) +
-                           ": expected one OFFSET per block");
+          Fail(t.line, "second OFFSET in " + JointLabel(top) + ": expected one OFFSET per block");
         }
         Eigen::Vector3d o;
         for (int i = 0; i < 3; ++i) o[i] = NextNumber("3 numbers after OFFSET");
@@ -308,8 +295,7 @@ class Parser {
       } else if (EqualsIgnoreCase(t.text, "End")) {
         const Token site = Next();
         if (!EqualsIgnoreCase(site.text, "Site")) {
-          Fail(site.line,
-               "expected 'Site' after 'End', found " + Describe(site));
+          Fail(site.line, "expected 'Site' after 'End', found " + Describe(site));
         }
         if (top.end_site) {
           Fail(t.line,
@@ -318,8 +304,7 @@ class Parser {
                    JointLabel(top) + ", found End Site");
         }
         if (doc_.joints[top.joint].end_site) {
-          Fail(t.line, "second End Site in joint '" +
-                           doc_.joints[top.joint].name +
+          Fail(t.line, "second End Site in joint '" + doc_.joints[top.joint].name +
                            "': expected at most one");
         }
         ExpectOpenBrace(t);
@@ -327,13 +312,11 @@ class Parser {
       } else if (t.text == "}") {
         if (!top.has_offset) {
           Fail(t.line, "missing OFFSET: expected OFFSET in " + JointLabel(top) +
-                           " (opened at line " + std::to_string(top.open_line) +
-                           "), found '}'");
+                           " (opened at line " + std::to_string(top.open_line) + "), found '}'");
         }
         stack_.pop_back();
       } else {
-        Fail(t.line, "unknown keyword " + Quote(t.text) + " in " +
-                         JointLabel(top) +
+        Fail(t.line, "unknown keyword " + Quote(t.text) + " in " + JointLabel(top) +
                          ": expected OFFSET, CHANNELS, JOINT, End Site or '}'");
       }
     }
@@ -341,12 +324,12 @@ class Parser {
 
   void ParseChannels(const Token& keyword, Block& top) {
     if (top.end_site) {
-      Fail(keyword.line, "unexpected CHANNELS in " + JointLabel(top) +
-                             ": an End Site has only an OFFSET");
+      Fail(keyword.line,
+           "unexpected CHANNELS in " + JointLabel(top) + ": an End Site has only an OFFSET");
     }
     if (top.has_channels) {
-      Fail(keyword.line, "second CHANNELS in " + JointLabel(top) +
-                             ": expected one CHANNELS per joint");
+      Fail(keyword.line,
+           "second CHANNELS in " + JointLabel(top) + ": expected one CHANNELS per joint");
     }
     const Token count = Next();
     long long n = -1;
@@ -368,9 +351,8 @@ class Parser {
       }
       for (BvhChannel seen : joint.channels) {
         if (seen == c) {
-          Fail(name.line, std::string("duplicate channel ") +
-                              BvhChannelName(c) + " in joint '" + joint.name +
-                              "'");
+          Fail(name.line, std::string("duplicate channel ") + BvhChannelName(c) + " in joint '" +
+                              joint.name + "'");
         }
       }
       joint.channels.push_back(c);
@@ -382,15 +364,13 @@ class Parser {
   void ParseMotionHeader() {
     const Token frames = Next();
     if (!EqualsIgnoreCase(frames.text, "Frames:")) {
-      Fail(frames.line, "expected 'Frames:' after MOTION (line " +
-                            std::to_string(motion_line_) + "), found " +
-                            Describe(frames));
+      Fail(frames.line, "expected 'Frames:' after MOTION (line " + std::to_string(motion_line_) +
+                            "), found " + Describe(frames));
     }
     const Token count = Next();
     long long n = 0;
     if (!ParseInt64(count.text, &n) || n < 0) {
-      Fail(count.line,
-           "expected a frame count after 'Frames:', found " + Describe(count));
+      Fail(count.line, "expected a frame count after 'Frames:', found " + Describe(count));
     }
     if (n == 0) Fail(count.line, "no frames: 'Frames:' says 0");
     if (channel_count_ == 0) {
@@ -400,8 +380,7 @@ class Parser {
     }
     if (static_cast<unsigned long long>(n) > kMaxValues / channel_count_) {
       Fail(count.line, "absurd frame count " + std::to_string(n) + " x " +
-                           std::to_string(channel_count_) +
-                           " channels: more than " +
+                           std::to_string(channel_count_) + " channels: more than " +
                            std::to_string(kMaxValues) + " values");
     }
     frame_count_ = static_cast<std::size_t>(n);
@@ -409,10 +388,8 @@ class Parser {
 
     const Token frame = Next();
     const Token time = Next();
-    if (!EqualsIgnoreCase(frame.text, "Frame") ||
-        !EqualsIgnoreCase(time.text, "Time:")) {
-      Fail(frame.line, "expected 'Frame Time:' after the frame count, found " +
-                           Describe(frame));
+    if (!EqualsIgnoreCase(frame.text, "Frame") || !EqualsIgnoreCase(time.text, "Time:")) {
+      Fail(frame.line, "expected 'Frame Time:' after the frame count, found " + Describe(frame));
     }
     // The value must be on the 'Time:' line: a number on the next line is
     // the first frame's.
@@ -435,8 +412,7 @@ class Parser {
     // The frame data starts on the next line; nothing else may follow here.
     while (pos_ < text_.size() && IsInlineSpace(text_[pos_])) ++pos_;
     if (pos_ < text_.size() && text_[pos_] != '\n') {
-      Fail(line_, "expected the end of the line after the frame time, found " +
-                      Describe(Next()));
+      Fail(line_, "expected the end of the line after the frame time, found " + Describe(Next()));
     }
   }
 
@@ -446,8 +422,7 @@ class Parser {
     // Reserve no more rows than the remaining bytes could hold (every value
     // takes at least two bytes), so a lying header cannot allocate.
     const std::size_t remaining = text_.size() - pos_;
-    doc_.frames.reserve(
-        std::min(frame_count_, remaining / (2 * channel_count_) + 1));
+    doc_.frames.reserve(std::min(frame_count_, remaining / (2 * channel_count_) + 1));
     const char* const end = text_.data() + text_.size();
     const char* p = text_.data() + pos_;
     int last_data_line = line_;
@@ -455,8 +430,8 @@ class Parser {
       // p is at a '\n': step onto the next line.
       ++p;
       ++line_;
-      const char* eol = static_cast<const char*>(
-          std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      const char* eol =
+          static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
       if (eol == nullptr) eol = end;
       const char* q = p;
       while (q < eol && IsInlineSpace(*q)) ++q;
@@ -465,10 +440,8 @@ class Parser {
         continue;
       }
       if (doc_.frames.size() == frame_count_) {
-        Fail(line_, "extra frames: 'Frames:' (line " +
-                        std::to_string(frames_line_) + ") says " +
-                        std::to_string(frame_count_) +
-                        ", but more data follows the last one");
+        Fail(line_, "extra frames: 'Frames:' (line " + std::to_string(frames_line_) + ") says " +
+                        std::to_string(frame_count_) + ", but more data follows the last one");
       }
       doc_.frames.emplace_back(channel_count_);
       ParseFrameLine(q, eol, doc_.frames.back().data());
@@ -476,12 +449,10 @@ class Parser {
       p = eol;
     }
     if (doc_.frames.size() != frame_count_) {
-      Fail(last_data_line,
-           "truncated MOTION section: expected " +
-               std::to_string(frame_count_) + " frames ('Frames:' at line " +
-               std::to_string(frames_line_) + "), found " +
-               std::to_string(doc_.frames.size()) + "; the data ends at line " +
-               std::to_string(last_data_line));
+      Fail(last_data_line, "truncated MOTION section: expected " + std::to_string(frame_count_) +
+                               " frames ('Frames:' at line " + std::to_string(frames_line_) +
+                               "), found " + std::to_string(doc_.frames.size()) +
+                               "; the data ends at line " + std::to_string(last_data_line));
     }
   }
 
@@ -497,19 +468,17 @@ class Parser {
         std::string why;
         const std::string_view token(b, static_cast<std::size_t>(p - b));
         if (!ParseDouble(token, &out[n], &why)) {
-          Fail(line_, "expected a number (value " + std::to_string(n + 1) +
-                          " of frame " + std::to_string(doc_.frames.size()) +
-                          "), found " + Quote(token) + " (" + why + ")");
+          Fail(line_, "expected a number (value " + std::to_string(n + 1) + " of frame " +
+                          std::to_string(doc_.frames.size()) + "), found " + Quote(token) + " (" +
+                          why + ")");
         }
       }
       ++n;
     }
     if (n != channel_count_) {
-      Fail(line_, "wrong number of values in frame " +
-                      std::to_string(doc_.frames.size()) + ": expected " +
-                      std::to_string(channel_count_) + ", got " +
-                      std::to_string(n) +
-                      " (each frame must be exactly one line)");
+      Fail(line_, "wrong number of values in frame " + std::to_string(doc_.frames.size()) +
+                      ": expected " + std::to_string(channel_count_) + ", got " +
+                      std::to_string(n) + " (each frame must be exactly one line)");
     }
   }
 
@@ -527,19 +496,15 @@ class Parser {
   int frames_line_ = 0;
 };
 
-std::string FormatError(const std::string& source, int line,
-                        const std::string& message) {
+std::string FormatError(const std::string& source, int line, const std::string& message) {
   if (line <= 0) return source + ": " + message;
   return source + ":" + std::to_string(line) + ": " + message;
 }
 
 }  // namespace
 
-BvhError::BvhError(const std::string& source, int line,
-                   const std::string& message)
-    : std::runtime_error(FormatError(source, line, message)),
-      source_(source),
-      line_(line) {}
+BvhError::BvhError(const std::string& source, int line, const std::string& message)
+    : std::runtime_error(FormatError(source, line, message)), source_(source), line_(line) {}
 
 const char* BvhChannelName(BvhChannel channel) {
   switch (channel) {
@@ -587,14 +552,12 @@ BvhDocument ParseBvh(std::string_view text, const std::string& source) {
 BvhDocument ReadBvh(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) {
-    throw BvhError(path, 0,
-                   std::string("cannot open file: ") + std::strerror(errno));
+    throw BvhError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
   }
   std::string text;
   char buffer[1 << 16];
   std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
-    text.append(buffer, n);
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) throw BvhError(path, 0, "cannot read file");

@@ -25,11 +25,10 @@ constexpr double kRoundingLimit = 1e308;
 
 void AppendNumber(double v, std::string* out) {
   char buffer[32];
-  const auto r =
-      std::abs(v) < kRoundingLimit
-          ? std::to_chars(buffer, buffer + sizeof buffer, v,
-                          std::chars_format::general, kSignificantDigits)
-          : std::to_chars(buffer, buffer + sizeof buffer, v);
+  const auto r = std::abs(v) < kRoundingLimit
+                     ? std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general,
+                                     kSignificantDigits)
+                     : std::to_chars(buffer, buffer + sizeof buffer, v);
   out->append(buffer, r.ptr);
 }
 
@@ -43,8 +42,8 @@ void AppendVector(const Eigen::Vector3d& v, std::string* out) {
 bool IsValidName(const std::string& name) {
   if (name.empty()) return false;
   for (char c : name) {
-    if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' ||
-        c == '\f' || c == '{' || c == '}') {
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f' || c == '{' ||
+        c == '}') {
       return false;
     }
   }
@@ -61,25 +60,22 @@ void Validate(const BvhDocument& doc) {
     const BvhJoint& joint = doc.joints[j];
     if (!IsValidName(joint.name)) {
       throw std::invalid_argument(
-          "WriteBvh: expected joint names without whitespace or braces, got '" +
-          joint.name + "' (joint " + std::to_string(j) + ")");
+          "WriteBvh: expected joint names without whitespace or braces, got '" + joint.name +
+          "' (joint " + std::to_string(j) + ")");
     }
     if (joint.parent < -1 || joint.parent >= static_cast<int>(j)) {
-      throw std::invalid_argument(
-          "WriteBvh: expected every parent before its child, got parent " +
-          std::to_string(joint.parent) + " for joint " + std::to_string(j) +
-          " '" + joint.name + "'");
+      throw std::invalid_argument("WriteBvh: expected every parent before its child, got parent " +
+                                  std::to_string(joint.parent) + " for joint " + std::to_string(j) +
+                                  " '" + joint.name + "'");
     }
-    if (!joint.offset.allFinite() ||
-        (joint.end_site && !joint.end_site->allFinite())) {
-      throw std::invalid_argument(
-          "WriteBvh: expected finite OFFSETs, got a NaN or infinity on '" +
-          joint.name + "'");
+    if (!joint.offset.allFinite() || (joint.end_site && !joint.end_site->allFinite())) {
+      throw std::invalid_argument("WriteBvh: expected finite OFFSETs, got a NaN or infinity on '" +
+                                  joint.name + "'");
     }
     if (joint.channels.size() > 6) {
-      throw std::invalid_argument(
-          "WriteBvh: expected at most 6 channels per joint, got " +
-          std::to_string(joint.channels.size()) + " on '" + joint.name + "'");
+      throw std::invalid_argument("WriteBvh: expected at most 6 channels per joint, got " +
+                                  std::to_string(joint.channels.size()) + " on '" + joint.name +
+                                  "'");
     }
   }
   if (!(doc.frame_time > 0)) {
@@ -92,18 +88,15 @@ void Validate(const BvhDocument& doc) {
   const std::size_t channels = doc.ChannelCount();
   for (std::size_t f = 0; f < doc.frames.size(); ++f) {
     if (doc.frames[f].size() != channels) {
-      throw std::invalid_argument("WriteBvh: expected " +
-                                  std::to_string(channels) +
-                                  " values in every frame, got " +
-                                  std::to_string(doc.frames[f].size()) +
-                                  " in frame " + std::to_string(f));
+      throw std::invalid_argument(
+          "WriteBvh: expected " + std::to_string(channels) + " values in every frame, got " +
+          std::to_string(doc.frames[f].size()) + " in frame " + std::to_string(f));
     }
     for (std::size_t c = 0; c < channels; ++c) {
       if (!std::isfinite(doc.frames[f][c])) {
         throw std::invalid_argument("WriteBvh: expected finite values, got " +
-                                    std::to_string(doc.frames[f][c]) +
-                                    " in frame " + std::to_string(f) +
-                                    ", value " + std::to_string(c));
+                                    std::to_string(doc.frames[f][c]) + " in frame " +
+                                    std::to_string(f) + ", value " + std::to_string(c));
       }
     }
   }
@@ -114,15 +107,13 @@ class Writer {
   explicit Writer(const BvhDocument& doc) : doc_(doc) {
     children_.resize(doc.joints.size());
     for (std::size_t j = 0; j < doc.joints.size(); ++j) {
-      if (doc.joints[j].parent >= 0)
-        children_[doc.joints[j].parent].push_back(static_cast<int>(j));
+      if (doc.joints[j].parent >= 0) children_[doc.joints[j].parent].push_back(static_cast<int>(j));
     }
   }
 
   std::string Write() {
     // Roughly 10 bytes per value; one allocation for typical documents.
-    out_.reserve(doc_.frames.size() * doc_.ChannelCount() * 10 +
-                 doc_.joints.size() * 96 + 64);
+    out_.reserve(doc_.frames.size() * doc_.ChannelCount() * 10 + doc_.joints.size() * 96 + 64);
     out_ += "HIERARCHY\n";
     for (std::size_t j = 0; j < doc_.joints.size(); ++j) {
       if (doc_.joints[j].parent < 0) WriteJoint(static_cast<int>(j));

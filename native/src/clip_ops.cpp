@@ -34,8 +34,41 @@ void PutOnFloor(RigClip* clip) {
   for (RigPose& pose : clip->poses) pose.root_position.z() -= floor;
 }
 
+RigPose WithoutTwist(const RigSkeleton& skeleton, const RigPose& pose) {
+  const RigGlobalPose g = ForwardKinematics(skeleton, pose);
+  std::array<Eigen::Quaterniond, kRigJointCount> world = g.rotations;
+  RigPose out = pose;
+  for (int j = 0; j < kRigJointCount; ++j) {
+    const int parent = RigParent(j);
+    if (j == kHips || j == kSpine) continue;
+    // At rest every frame is the world's, so the rest bone is TailOffset(j).
+    const Eigen::Vector3d rest_bone = world[parent] * skeleton.TailOffset(j);
+    const Eigen::Vector3d bone = g.tail_positions[j] - g.joint_positions[j];
+    world[j] = (Eigen::Quaterniond::FromTwoVectors(rest_bone, bone) * world[parent]).normalized();
+    out.local_rotations[j] = (world[parent].conjugate() * world[j]).normalized();
+  }
+  return out;
+}
+
+RigClip WithoutTwist(const RigClip& clip) {
+  RigClip out;
+  out.skeleton = clip.skeleton;
+  out.poses.reserve(clip.poses.size());
+  for (const RigPose& pose : clip.poses) out.poses.push_back(WithoutTwist(clip.skeleton, pose));
+  // Keep quaternion signs continuous in time.
+  for (size_t f = 1; f < out.poses.size(); ++f) {
+    for (int j = 0; j < kRigJointCount; ++j) {
+      auto& q = out.poses[f].local_rotations[j];
+      if (q.coeffs().dot(out.poses[f - 1].local_rotations[j].coeffs()) < 0) q.coeffs() *= -1;
+    }
+  }
+  return out;
+}
+
 RigClip MirrorClip(const RigClip& clip) {
-  auto mirror_vector = [](const Eigen::Vector3d& v) { return Eigen::Vector3d(-v.x(), v.y(), v.z()); };
+  auto mirror_vector = [](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(-v.x(), v.y(), v.z());
+  };
   // Reflection x -> -x maps a rotation (w, x, y, z) to (w, x, -y, -z).
   auto mirror_rotation = [](const Eigen::Quaterniond& q) {
     return Eigen::Quaterniond(q.w(), q.x(), -q.y(), -q.z());
@@ -49,7 +82,8 @@ RigClip MirrorClip(const RigClip& clip) {
   for (size_t f = 0; f < clip.poses.size(); ++f) {
     out.poses[f].root_position = mirror_vector(clip.poses[f].root_position);
     for (int j = 0; j < kRigJointCount; ++j) {
-      out.poses[f].local_rotations[RigMirror(j)] = mirror_rotation(clip.poses[f].local_rotations[j]);
+      out.poses[f].local_rotations[RigMirror(j)] =
+          mirror_rotation(clip.poses[f].local_rotations[j]);
     }
   }
   return out;

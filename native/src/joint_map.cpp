@@ -102,8 +102,7 @@ std::string DetectFamily(const BvhDocument& doc) {
   auto has = [&](const char* normalized) { return FindByNormalizedName(doc, normalized) >= 0; };
   bool rig = doc.joints.size() == kRigJointCount;
   for (int j = 0; rig && j < kRigJointCount; ++j) {
-    rig = doc.joints[j].name == RigJointName(j) &&
-          doc.joints[j].parent == RigParent(j);
+    rig = doc.joints[j].name == RigJointName(j) && doc.joints[j].parent == RigParent(j);
   }
   if (rig) return "poise-rig";
   if (has("ccbasehip") || has("ccbasepelvis")) return "iclone-cc3";
@@ -169,8 +168,8 @@ void MapByHeuristics(const BvhDocument& doc, JointMap* map) {
 // Finds an end point below `joint`: prefers children whose names contain one
 // of `keywords`, then the joint's own End Site. Returns joint = -1 when there
 // is none (the tail is then synthesised by the retargeter).
-SourcePoint FindEndPoint(const BvhDocument& doc, int joint, const std::vector<std::string>& keywords,
-                         bool descend_any) {
+SourcePoint FindEndPoint(const BvhDocument& doc, int joint,
+                         const std::vector<std::string>& keywords, bool descend_any) {
   int current = joint;
   for (int depth = 0; depth < 6; ++depth) {
     int next = -1;
@@ -268,8 +267,8 @@ void CheckComplete(const BvhDocument& doc, const JointMap& map, const std::strin
     if (!IsAncestor(doc, parent, map.joints[j])) {
       throw JointMapError(where + "rig joint " + RigJointName(j) + " maps to '" +
                           doc.joints[map.joints[j]].name + "', which is not below '" +
-                          doc.joints[parent].name + "' (mapped to " +
-                          RigJointName(RigParent(j)) + "); fix the map");
+                          doc.joints[parent].name + "' (mapped to " + RigJointName(RigParent(j)) +
+                          "); fix the map");
     }
   }
 }
@@ -313,7 +312,8 @@ JointMap DetectJointMap(const BvhDocument& doc, const std::string& user_map_path
     throw JointMapError(where + "not valid JSON (" + e.what() + ")");
   }
   if (!json.is_object() || !json.contains("joints") || !json["joints"].is_object()) {
-    throw JointMapError(where + "expected an object with a \"joints\" object, e.g. "
+    throw JointMapError(where +
+                        "expected an object with a \"joints\" object, e.g. "
                         "{\"joints\": {\"LeftArm\": \"upperarm_l\"}}");
   }
   JointMap map;
@@ -324,7 +324,8 @@ JointMap DetectJointMap(const BvhDocument& doc, const std::string& user_map_path
     return j;
   };
   auto source_joint = [&](const std::string& key, const nlohmann::json& value) {
-    if (!value.is_string()) throw JointMapError(where + "\"" + key + "\": expected a joint name string");
+    if (!value.is_string())
+      throw JointMapError(where + "\"" + key + "\": expected a joint name string");
     const int s = FindUserJoint(doc, value.get<std::string>());
     if (s < 0) {
       throw JointMapError(where + "\"" + key + "\": the file has no joint '" +
@@ -339,7 +340,8 @@ JointMap DetectJointMap(const BvhDocument& doc, const std::string& user_map_path
     for (const auto& [key, value] : json["tails"].items()) {
       const int j = rig_joint(key);
       if (RigTailChild(j) >= 0) {
-        throw JointMapError(where + "\"" + key + "\" has a child joint as its tail; only Head, "
+        throw JointMapError(where + "\"" + key +
+                            "\" has a child joint as its tail; only Head, "
                             "hands and feet take a tail");
       }
       std::string name = value.is_string() ? value.get<std::string>() : "";

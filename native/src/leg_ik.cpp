@@ -7,7 +7,8 @@
 
 namespace poise {
 
-void SolveLegIk(const RigSkeleton& skeleton, int upleg, const Eigen::Vector3d& target, RigPose* pose) {
+void SolveLegIk(const RigSkeleton& skeleton, int upleg, const Eigen::Vector3d& target,
+                RigPose* pose) {
   const int leg = upleg + 1, foot = upleg + 2;
   const RigGlobalPose g = ForwardKinematics(skeleton, *pose);
   const Eigen::Vector3d a = g.joint_positions[upleg], b = g.joint_positions[leg],
@@ -22,7 +23,8 @@ void SolveLegIk(const RigSkeleton& skeleton, int upleg, const Eigen::Vector3d& t
   // and at the knee, by the law of cosines.
   const double hip0 = angle(c - a, b - a), knee0 = angle(a - b, c - b);
   const double hip1 = std::acos(std::clamp((l2 * l2 - l1 * l1 - d * d) / (-2 * l1 * d), -1.0, 1.0));
-  const double knee1 = std::acos(std::clamp((d * d - l1 * l1 - l2 * l2) / (-2 * l1 * l2), -1.0, 1.0));
+  const double knee1 =
+      std::acos(std::clamp((d * d - l1 * l1 - l2 * l2) / (-2 * l1 * l2), -1.0, 1.0));
   Eigen::Vector3d axis = (c - a).cross(b - a);
   if (axis.norm() < 1e-9) axis = g.rotations[kHips] * Eigen::Vector3d::UnitX();  // straight leg
   axis.normalize();

@@ -12,7 +12,8 @@ namespace {
 
 std::vector<RigGlobalPose> AllGlobals(const RigClip& clip) {
   std::vector<RigGlobalPose> out(clip.poses.size());
-  for (size_t f = 0; f < clip.poses.size(); ++f) ForwardKinematics(clip.skeleton, clip.poses[f], &out[f]);
+  for (size_t f = 0; f < clip.poses.size(); ++f)
+    ForwardKinematics(clip.skeleton, clip.poses[f], &out[f]);
   return out;
 }
 
@@ -28,7 +29,8 @@ double FootSkatingCmPerS(const RigClip& clip, double contact_height, double floo
       // The lower of ankle and toe tip, the same point in both frames.
       const bool toe = g[f].tail_positions[foot].z() < g[f].joint_positions[foot].z();
       const Eigen::Vector3d now = toe ? g[f].tail_positions[foot] : g[f].joint_positions[foot];
-      const Eigen::Vector3d before = toe ? g[f - 1].tail_positions[foot] : g[f - 1].joint_positions[foot];
+      const Eigen::Vector3d before =
+          toe ? g[f - 1].tail_positions[foot] : g[f - 1].joint_positions[foot];
       if (now.z() - floor > contact_height) continue;
       sum += std::hypot(now.x() - before.x(), now.y() - before.y()) * RigClip::kFps;
       ++count;
@@ -77,10 +79,12 @@ PoseErrors ComparePoses(const RigClip& a, const RigClip& b) {
     ForwardKinematics(a.skeleton, a.poses[f], &ga);
     ForwardKinematics(b.skeleton, b.poses[f], &gb);
     for (int j = 0; j < kRigJointCount; ++j) {
-      e.joint_angle_deg += a.poses[f].local_rotations[j].angularDistance(b.poses[f].local_rotations[j]);
+      e.joint_angle_deg +=
+          a.poses[f].local_rotations[j].angularDistance(b.poses[f].local_rotations[j]);
       e.position_cm += (ga.joint_positions[j] - gb.joint_positions[j]).norm();
       e.root_relative_cm += ((ga.joint_positions[j] - ga.joint_positions[kHips]) -
-                             (gb.joint_positions[j] - gb.joint_positions[kHips])).norm();
+                             (gb.joint_positions[j] - gb.joint_positions[kHips]))
+                                .norm();
     }
   }
   const double count = static_cast<double>(n) * kRigJointCount;

@@ -27,8 +27,9 @@ std::vector<RigPose> ResamplePoses(const std::vector<RigPose>& poses, double fro
     const double u = std::min(last, k * from_fps / to_fps);
     const int i = static_cast<int>(std::floor(u));
     const double t = u - i;
-    out.push_back(i + 1 < static_cast<int>(poses.size()) ? InterpolatePose(poses[i], poses[i + 1], t)
-                                                         : poses[i]);
+    out.push_back(i + 1 < static_cast<int>(poses.size())
+                      ? InterpolatePose(poses[i], poses[i + 1], t)
+                      : poses[i]);
   }
   return out;
 }

@@ -18,11 +18,24 @@ constexpr int kEndJoints[] = {kHead, kLeftHand, kRightHand, kLeftFoot, kRightFoo
 // Direction of each rig bone at rest (T-pose, facing -Y, left = +X, Z up).
 Eigen::Vector3d RestDirection(int j) {
   switch (j) {
-    case kLeftArm: case kLeftForeArm: case kLeftHand: return Eigen::Vector3d::UnitX();
-    case kRightArm: case kRightForeArm: case kRightHand: return -Eigen::Vector3d::UnitX();
-    case kLeftUpLeg: case kLeftLeg: case kRightUpLeg: case kRightLeg: return -Eigen::Vector3d::UnitZ();
-    case kLeftFoot: case kRightFoot: return -Eigen::Vector3d::UnitY();
-    default: return Eigen::Vector3d::UnitZ();  // Hips, Spine, Head
+    case kLeftArm:
+    case kLeftForeArm:
+    case kLeftHand:
+      return Eigen::Vector3d::UnitX();
+    case kRightArm:
+    case kRightForeArm:
+    case kRightHand:
+      return -Eigen::Vector3d::UnitX();
+    case kLeftUpLeg:
+    case kLeftLeg:
+    case kRightUpLeg:
+    case kRightLeg:
+      return -Eigen::Vector3d::UnitZ();
+    case kLeftFoot:
+    case kRightFoot:
+      return -Eigen::Vector3d::UnitY();
+    default:
+      return Eigen::Vector3d::UnitZ();  // Hips, Spine, Head
   }
 }
 
@@ -48,8 +61,8 @@ Eigen::Quaterniond BodyFrame(const Eigen::Vector3d& up, const Eigen::Vector3d& l
 
 // What the source says for one frame, in metres and Blender axes.
 struct Targets {
-  std::array<Eigen::Vector3d, kRigJointCount> joints;   // mapped joint positions
-  std::array<Eigen::Vector3d, kRigJointCount> tails;    // end points (end joints)
+  std::array<Eigen::Vector3d, kRigJointCount> joints;        // mapped joint positions
+  std::array<Eigen::Vector3d, kRigJointCount> tails;         // end points (end joints)
   std::array<Eigen::Quaterniond, kRigJointCount> rotations;  // mapped joint rotations
 };
 
@@ -128,8 +141,8 @@ double MedianLowestFoot(const BvhDocument& doc, const JointMap& map, RootPositio
       low = std::min(low, pose.positions[map.joints[foot]].y());
       const SourcePoint& tail = map.tails[foot];
       if (tail.joint >= 0) {
-        const Eigen::Vector3d p =
-            tail.end_site ? *skeleton.EndSitePosition(tail.joint, pose) : pose.positions[tail.joint];
+        const Eigen::Vector3d p = tail.end_site ? *skeleton.EndSitePosition(tail.joint, pose)
+                                                : pose.positions[tail.joint];
         low = std::min(low, p.y());
       }
     }
@@ -142,9 +155,11 @@ double MedianLowestFoot(const BvhDocument& doc, const JointMap& map, RootPositio
 void ChooseRootMode(const BvhDocument& doc, const JointMap& map, double leg,
                     RetargetReport* report) {
   const BvhJoint& root = doc.joints[0];
-  const bool has_position = std::any_of(root.channels.begin(), root.channels.end(), [](BvhChannel c) {
-    return c == BvhChannel::kXposition || c == BvhChannel::kYposition || c == BvhChannel::kZposition;
-  });
+  const bool has_position =
+      std::any_of(root.channels.begin(), root.channels.end(), [](BvhChannel c) {
+        return c == BvhChannel::kXposition || c == BvhChannel::kYposition ||
+               c == BvhChannel::kZposition;
+      });
   if (!has_position || root.offset.norm() < 1e-9 * std::max(1.0, leg)) {
     report->root_mode = RootPositionMode::kAbsolute;
     report->root_reason = has_position ? "root OFFSET is zero" : "root has no position channels";
@@ -154,8 +169,9 @@ void ChooseRootMode(const BvhDocument& doc, const JointMap& map, double leg,
   const double relative = MedianLowestFoot(doc, map, RootPositionMode::kOffsetPlusChannels);
   std::ostringstream why;
   // The floor of a capture is at height 0: the right reading puts the feet there.
-  report->root_mode = std::abs(relative) < std::abs(absolute) ? RootPositionMode::kOffsetPlusChannels
-                                                              : RootPositionMode::kAbsolute;
+  report->root_mode = std::abs(relative) < std::abs(absolute)
+                          ? RootPositionMode::kOffsetPlusChannels
+                          : RootPositionMode::kAbsolute;
   why << "feet rest at height " << absolute << " read as absolute, " << relative
       << " read as OFFSET + channels (file units); chose "
       << RootPositionModeName(report->root_mode);
@@ -260,7 +276,8 @@ RetargetResult Retarget(const BvhDocument& doc, const RetargetOptions& options) 
   if (doc.frames.empty()) throw std::runtime_error("the clip has no frames");
   RetargetResult result;
   RetargetReport& report = result.report;
-  report.map = options.map_path.empty() ? DetectJointMap(doc) : DetectJointMap(doc, options.map_path);
+  report.map =
+      options.map_path.empty() ? DetectJointMap(doc) : DetectJointMap(doc, options.map_path);
   const JointMap& map = report.map;
 
   const double leg = ThighPlusShin(doc, map);
@@ -297,19 +314,19 @@ RetargetResult Retarget(const BvhDocument& doc, const RetargetOptions& options) 
     std::array<Eigen::Quaterniond, kRigJointCount> world;
     std::array<Eigen::Vector3d, kRigJointCount> at;
     at[kHips] = t.joints[kHips];
-    world[kHips] = FitRotation(
-        {rig.offsets[kSpine], rig.offsets[kLeftUpLeg], rig.offsets[kRightUpLeg]},
-        {t.joints[kSpine] - at[kHips], t.joints[kLeftUpLeg] - at[kHips],
-         t.joints[kRightUpLeg] - at[kHips]},
-        {1.0, 1.0, 1.0});
+    world[kHips] =
+        FitRotation({rig.offsets[kSpine], rig.offsets[kLeftUpLeg], rig.offsets[kRightUpLeg]},
+                    {t.joints[kSpine] - at[kHips], t.joints[kLeftUpLeg] - at[kHips],
+                     t.joints[kRightUpLeg] - at[kHips]},
+                    {1.0, 1.0, 1.0});
     for (int j = 1; j < kRigJointCount; ++j) {
       const int parent = RigParent(j);
       at[j] = at[parent] + world[parent] * rig.offsets[j];
       if (j == kSpine) {
-        world[j] = FitRotation({rig.offsets[kHead], rig.offsets[kLeftArm], rig.offsets[kRightArm]},
-                               {t.joints[kHead] - at[j], t.joints[kLeftArm] - at[j],
-                                t.joints[kRightArm] - at[j]},
-                               {1.0, 1.0, 1.0});
+        world[j] = FitRotation(
+            {rig.offsets[kHead], rig.offsets[kLeftArm], rig.offsets[kRightArm]},
+            {t.joints[kHead] - at[j], t.joints[kLeftArm] - at[j], t.joints[kRightArm] - at[j]},
+            {1.0, 1.0, 1.0});
         continue;
       }
       // Keep the source joint's rotation (its twist), swing the bone onto the
@@ -356,7 +373,8 @@ RetargetResult Retarget(const BvhDocument& doc, const RetargetOptions& options) 
       report.max_tail_error_m = std::max(report.max_tail_error_m, e);
     }
   }
-  report.mean_joint_error_m = sum_joint / (static_cast<double>(report.source_frames) * kRigJointCount);
+  report.mean_joint_error_m =
+      sum_joint / (static_cast<double>(report.source_frames) * kRigJointCount);
   report.mean_tail_error_m = tail_count ? sum_tail / tail_count : 0;
 
   result.clip.skeleton = rig;
@@ -390,6 +408,8 @@ RetargetResult LoadRigClip(const std::string& path, const RetargetOptions& optio
     return result;
   } catch (const BvhError&) {
     throw;
+  } catch (const JointMapError& e) {
+    throw JointMapError(path + ": " + e.what());
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }

@@ -28,7 +28,8 @@ BvhDocument RigClipToBvh(const RigClip& clip, LengthUnit unit) {
       joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
     }
     joint.channels.insert(joint.channels.end(), rotations.begin(), rotations.end());
-    if (RigTailChild(j) < 0) joint.end_site = BlenderToBvh(clip.skeleton.end_offsets[j]) * per_metre;
+    if (RigTailChild(j) < 0)
+      joint.end_site = BlenderToBvh(clip.skeleton.end_offsets[j]) * per_metre;
     doc.joints.push_back(joint);
   }
   doc.frames.reserve(clip.poses.size());
@@ -38,7 +39,8 @@ BvhDocument RigClipToBvh(const RigClip& clip, LengthUnit unit) {
     const Eigen::Vector3d root = BlenderToBvh(pose.root_position) * per_metre;
     row.insert(row.end(), {root.x(), root.y(), root.z()});
     for (int j = 0; j < kRigJointCount; ++j) {
-      const Eigen::Vector3d euler = EulerDegrees(BlenderToBvh(pose.local_rotations[j]), kEulerOrder);
+      const Eigen::Vector3d euler =
+          EulerDegrees(BlenderToBvh(pose.local_rotations[j]), kEulerOrder);
       row.insert(row.end(), {euler[0], euler[1], euler[2]});
     }
     doc.frames.push_back(std::move(row));
@@ -77,7 +79,8 @@ RigClip RigClipFromBvh(const BvhDocument& doc, LengthUnit unit) {
     for (int j = 0; j < kRigJointCount; ++j) {
       const int parent = RigParent(j);
       const Eigen::Quaterniond local =
-          parent < 0 ? source.rotations[j] : source.rotations[parent].conjugate() * source.rotations[j];
+          parent < 0 ? source.rotations[j]
+                     : source.rotations[parent].conjugate() * source.rotations[j];
       pose.local_rotations[j] = BvhToBlender(local.normalized());
     }
   }

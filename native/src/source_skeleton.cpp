@@ -26,9 +26,15 @@ SourceSkeleton::SourceSkeleton(const BvhDocument& doc) : doc_(&doc) {
     layout.first_channel = column;
     for (BvhChannel c : joint.channels) {
       switch (c) {
-        case BvhChannel::kXposition: layout.position_columns[0] = column; break;
-        case BvhChannel::kYposition: layout.position_columns[1] = column; break;
-        case BvhChannel::kZposition: layout.position_columns[2] = column; break;
+        case BvhChannel::kXposition:
+          layout.position_columns[0] = column;
+          break;
+        case BvhChannel::kYposition:
+          layout.position_columns[1] = column;
+          break;
+        case BvhChannel::kZposition:
+          layout.position_columns[2] = column;
+          break;
         case BvhChannel::kXrotation:
           layout.rotation_axes.push_back(0);
           layout.rotation_columns.push_back(column);

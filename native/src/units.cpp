@@ -20,20 +20,28 @@ constexpr double kMaxPlausibleHipHeightM = 1.6;
 
 double MetresPerUnit(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kMetre: return 1.0;
-    case LengthUnit::kCentimetre: return 0.01;
-    case LengthUnit::kMillimetre: return 0.001;
-    case LengthUnit::kInch: return 0.0254;
+    case LengthUnit::kMetre:
+      return 1.0;
+    case LengthUnit::kCentimetre:
+      return 0.01;
+    case LengthUnit::kMillimetre:
+      return 0.001;
+    case LengthUnit::kInch:
+      return 0.0254;
   }
   return 1.0;
 }
 
 const char* LengthUnitName(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kMetre: return "m";
-    case LengthUnit::kCentimetre: return "cm";
-    case LengthUnit::kMillimetre: return "mm";
-    case LengthUnit::kInch: return "in";
+    case LengthUnit::kMetre:
+      return "m";
+    case LengthUnit::kCentimetre:
+      return "cm";
+    case LengthUnit::kMillimetre:
+      return "mm";
+    case LengthUnit::kInch:
+      return "in";
   }
   return "?";
 }
@@ -41,7 +49,8 @@ const char* LengthUnitName(LengthUnit unit) {
 std::optional<LengthUnit> ParseLengthUnit(const std::string& text) {
   std::string t = text;
   std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (t == "m" || t == "metre" || t == "meter" || t == "metres" || t == "meters") return LengthUnit::kMetre;
+  if (t == "m" || t == "metre" || t == "meter" || t == "metres" || t == "meters")
+    return LengthUnit::kMetre;
   if (t == "cm") return LengthUnit::kCentimetre;
   if (t == "mm") return LengthUnit::kMillimetre;
   if (t == "in" || t == "inch" || t == "inches") return LengthUnit::kInch;
@@ -63,7 +72,8 @@ UnitGuess GuessLengthUnit(double thigh_plus_shin) {
     }
   }
   std::ostringstream why;
-  if (!(best.hip_height_m >= kMinPlausibleHipHeightM && best.hip_height_m <= kMaxPlausibleHipHeightM)) {
+  if (!(best.hip_height_m >= kMinPlausibleHipHeightM &&
+        best.hip_height_m <= kMaxPlausibleHipHeightM)) {
     why << "cannot tell the length unit: thigh + shin measure " << thigh_plus_shin
         << " file units, which is no adult body in m, cm, mm or inches; pass the unit "
            "(--source-units m|cm|mm|in)";

@@ -66,8 +66,8 @@ std::map<std::string, ManifestRow> ReadManifest() {
   auto column = [&](const std::string& name) {
     return std::find(header.begin(), header.end(), name) - header.begin();
   };
-  const auto file = column("file"), frames = column("frames"),
-             joints = column("joints"), root = column("root");
+  const auto file = column("file"), frames = column("frames"), joints = column("joints"),
+             root = column("root");
   const auto needed = static_cast<std::ptrdiff_t>(header.size());
   if (std::max({file, frames, joints, root}) >= needed) return rows;
   while (std::getline(in, line)) {
@@ -78,9 +78,7 @@ std::map<std::string, ManifestRow> ReadManifest() {
   return rows;
 }
 
-bool SameValue(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
-}
+bool SameValue(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
 
 // First difference between two documents, or "".
 std::string FirstDifference(const BvhDocument& a, const BvhDocument& b) {
@@ -94,12 +92,10 @@ std::string FirstDifference(const BvhDocument& a, const BvhDocument& b) {
     for (int i = 0; i < 3; ++i) {
       if (!SameValue(x.offset[i], y.offset[i])) return "OFFSET of " + x.name;
     }
-    if (x.end_site.has_value() != y.end_site.has_value())
-      return "End Site of " + x.name;
+    if (x.end_site.has_value() != y.end_site.has_value()) return "End Site of " + x.name;
     if (x.end_site) {
       for (int i = 0; i < 3; ++i) {
-        if (!SameValue((*x.end_site)[i], (*y.end_site)[i]))
-          return "End Site of " + x.name;
+        if (!SameValue((*x.end_site)[i], (*y.end_site)[i])) return "End Site of " + x.name;
       }
     }
   }
@@ -118,8 +114,7 @@ std::string FirstDifference(const BvhDocument& a, const BvhDocument& b) {
 
 TEST(BvhCorpus, EveryFileParsesMatchesTheManifestAndRoundTrips) {
   if (!fs::is_directory(kCorpus)) {
-    GTEST_SKIP() << "../shared/mocap not found: corpus test skipped ("
-                 << kCorpus.string() << ")";
+    GTEST_SKIP() << "../shared/mocap not found: corpus test skipped (" << kCorpus.string() << ")";
   }
   const std::vector<fs::path> files = CorpusFiles();
   ASSERT_FALSE(files.empty()) << "no .bvh under " << kCorpus;
@@ -142,8 +137,7 @@ TEST(BvhCorpus, EveryFileParsesMatchesTheManifestAndRoundTrips) {
       EXPECT_EQ(doc.joints.size(), row->second.joints);
       EXPECT_EQ(doc.joints[0].name, row->second.root);
     }
-    const BvhDocument back =
-        ParseBvh(WriteBvhText(doc), relative + " (written)");
+    const BvhDocument back = ParseBvh(WriteBvhText(doc), relative + " (written)");
     EXPECT_EQ(FirstDifference(doc, back), "");
   }
   if (!manifest.empty()) {

@@ -39,16 +39,16 @@ const char kFrame1[] = "10 20 30 40 50 60 70 80 90\n";
 // kHierarchy + a MOTION header for `frames` frames (lines 17, 18) + `data`.
 std::string Doc(const std::string& data, const std::string& frames = "2",
                 const std::string& frame_time = "0.0333333") {
-  return std::string(kHierarchy) + "Frames: " + frames +
-         "\nFrame Time: " + frame_time + "\n" + data;
+  return std::string(kHierarchy) + "Frames: " + frames + "\nFrame Time: " + frame_time + "\n" +
+         data;
 }
 
 // A hierarchy with a single root whose body is `body`, and one frame with
 // `values`.
 std::string Body(const std::string& body, const std::string& values = "0",
                  const std::string& root_channels = "CHANNELS 1 Xrotation") {
-  return "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\n" + root_channels + "\n" +
-         body + "}\nMOTION\nFrames: 1\nFrame Time: 0.04\n" + values + "\n";
+  return "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\n" + root_channels + "\n" + body +
+         "}\nMOTION\nFrames: 1\nFrame Time: 0.04\n" + values + "\n";
 }
 
 // Parses `text`, expecting a BvhError on `line` whose message contains every
@@ -61,11 +61,9 @@ std::string ExpectError(const std::string& text, int line,
     const std::string what = e.what();
     EXPECT_EQ(e.line(), line) << what;
     EXPECT_EQ(e.source(), "test.bvh");
-    EXPECT_EQ(what.rfind("test.bvh:" + std::to_string(line) + ": ", 0), 0u)
-        << what;
+    EXPECT_EQ(what.rfind("test.bvh:" + std::to_string(line) + ": ", 0), 0u) << what;
     for (const std::string& part : parts) {
-      EXPECT_NE(what.find(part), std::string::npos)
-          << "message lacks \"" << part << "\": " << what;
+      EXPECT_NE(what.find(part), std::string::npos) << "message lacks \"" << part << "\": " << what;
     }
     return what;
   }
@@ -86,22 +84,20 @@ TEST(BvhReaderErrors, MissingHierarchy) {
 }
 
 TEST(BvhReaderErrors, UnknownKeyword) {
-  ExpectError(
-      Body("ROTATION 1 2 3\n"), 6,
-      {"unknown keyword 'ROTATION'", "joint 'Hips'", "expected OFFSET"});
+  ExpectError(Body("ROTATION 1 2 3\n"), 6,
+              {"unknown keyword 'ROTATION'", "joint 'Hips'", "expected OFFSET"});
 }
 
 TEST(BvhReaderErrors, UnknownTopLevelKeyword) {
-  ExpectError("HIERARCHY\nJOINT Hips\n{\n}\n", 2,
-              {"expected ROOT or MOTION", "'JOINT'"});
+  ExpectError("HIERARCHY\nJOINT Hips\n{\n}\n", 2, {"expected ROOT or MOTION", "'JOINT'"});
 }
 
 TEST(BvhReaderErrors, MissingClosingBraceBeforeMotion) {
   std::string text = Doc(std::string(kFrame0) + kFrame1);
   text.erase(text.find("}\nMOTION"), 2);  // drop the root's '}'
-  ExpectError(text, 15,
-              {"unbalanced braces", "expected '}' closing joint 'Hips'",
-               "opened at line 2", "'MOTION'"});
+  ExpectError(
+      text, 15,
+      {"unbalanced braces", "expected '}' closing joint 'Hips'", "opened at line 2", "'MOTION'"});
 }
 
 TEST(BvhReaderErrors, MissingClosingBraceAtEndOfFile) {
@@ -110,8 +106,7 @@ TEST(BvhReaderErrors, MissingClosingBraceAtEndOfFile) {
 }
 
 TEST(BvhReaderErrors, RootInsideJoint) {
-  ExpectError(Body("ROOT Other\n{\nOFFSET 0 0 0\n}\n"), 6,
-              {"unbalanced braces", "'ROOT'"});
+  ExpectError(Body("ROOT Other\n{\nOFFSET 0 0 0\n}\n"), 6, {"unbalanced braces", "'ROOT'"});
 }
 
 TEST(BvhReaderErrors, ExtraClosingBrace) {
@@ -126,15 +121,13 @@ TEST(BvhReaderErrors, MissingOpeningBrace) {
 }
 
 TEST(BvhReaderErrors, MissingJointName) {
-  ExpectError("HIERARCHY\nROOT\n{\n", 3,
-              {"expected a joint name after ROOT", "'{'"});
+  ExpectError("HIERARCHY\nROOT\n{\n", 3, {"expected a joint name after ROOT", "'{'"});
 }
 
 TEST(BvhReaderErrors, MissingOffset) {
   ExpectError(Body("JOINT Head\n{\nCHANNELS 0\n}\n"), 9,
               {"missing OFFSET", "joint 'Head'", "opened at line 6"});
-  ExpectError(Body("End Site\n{\n}\n"), 8,
-              {"missing OFFSET", "End Site of joint 'Hips'"});
+  ExpectError(Body("End Site\n{\n}\n"), 8, {"missing OFFSET", "End Site of joint 'Hips'"});
 }
 
 TEST(BvhReaderErrors, OffsetWithTooFewNumbers) {
@@ -147,25 +140,19 @@ TEST(BvhReaderErrors, SecondOffset) {
 }
 
 TEST(BvhReaderErrors, BadChannelsCount) {
-  ExpectError(Body("", "0", "CHANNELS 7 Xrotation"), 5,
-              {"bad CHANNELS count", "0 to 6", "'7'"});
-  ExpectError(Body("", "0", "CHANNELS -1 Xrotation"), 5,
-              {"bad CHANNELS count", "'-1'"});
-  ExpectError(Body("", "0", "CHANNELS three Xrotation"), 5,
-              {"bad CHANNELS count", "'three'"});
-  ExpectError(Body("", "0", "CHANNELS 1.5 Xrotation"), 5,
-              {"bad CHANNELS count", "'1.5'"});
+  ExpectError(Body("", "0", "CHANNELS 7 Xrotation"), 5, {"bad CHANNELS count", "0 to 6", "'7'"});
+  ExpectError(Body("", "0", "CHANNELS -1 Xrotation"), 5, {"bad CHANNELS count", "'-1'"});
+  ExpectError(Body("", "0", "CHANNELS three Xrotation"), 5, {"bad CHANNELS count", "'three'"});
+  ExpectError(Body("", "0", "CHANNELS 1.5 Xrotation"), 5, {"bad CHANNELS count", "'1.5'"});
 }
 
 TEST(BvhReaderErrors, FewerChannelNamesThanCount) {
-  ExpectError(
-      Body("JOINT Head\n{\nOFFSET 0 0 0\n}\n", "0", "CHANNELS 2 Xrotation"), 6,
-      {"unknown channel name", "expected 2 of", "'JOINT'"});
+  ExpectError(Body("JOINT Head\n{\nOFFSET 0 0 0\n}\n", "0", "CHANNELS 2 Xrotation"), 6,
+              {"unknown channel name", "expected 2 of", "'JOINT'"});
 }
 
 TEST(BvhReaderErrors, UnknownChannelName) {
-  ExpectError(Body("", "0", "CHANNELS 1 Wrotation"), 5,
-              {"unknown channel name", "'Wrotation'"});
+  ExpectError(Body("", "0", "CHANNELS 1 Wrotation"), 5, {"unknown channel name", "'Wrotation'"});
 }
 
 TEST(BvhReaderErrors, DuplicateChannel) {
@@ -181,17 +168,14 @@ TEST(BvhReaderErrors, DuplicateJointNames) {
   ExpectError(Body("JOINT Leg\n{\nOFFSET 0 0 0\n}\n"
                    "JOINT Leg\n{\nOFFSET 0 0 0\n}\n"),
               10, {"duplicate joint name 'Leg'"});
-  ExpectError(Body("JOINT Hips\n{\nOFFSET 0 0 0\n}\n"), 6,
-              {"duplicate joint name 'Hips'"});
+  ExpectError(Body("JOINT Hips\n{\nOFFSET 0 0 0\n}\n"), 6, {"duplicate joint name 'Hips'"});
 }
 
 TEST(BvhReaderErrors, EndSiteWithChildren) {
-  ExpectError(
-      Body("End Site\n{\nOFFSET 0 1 0\nJOINT Toe\n{\nOFFSET 0 0 0\n}\n}\n"), 9,
-      {"End Site cannot have children", "found JOINT"});
-  ExpectError(
-      Body("End Site\n{\nOFFSET 0 1 0\nEnd Site\n{\nOFFSET 0 0 0\n}\n}\n"), 9,
-      {"End Site cannot have children", "found End Site"});
+  ExpectError(Body("End Site\n{\nOFFSET 0 1 0\nJOINT Toe\n{\nOFFSET 0 0 0\n}\n}\n"), 9,
+              {"End Site cannot have children", "found JOINT"});
+  ExpectError(Body("End Site\n{\nOFFSET 0 1 0\nEnd Site\n{\nOFFSET 0 0 0\n}\n}\n"), 9,
+              {"End Site cannot have children", "found End Site"});
 }
 
 TEST(BvhReaderErrors, ChannelsInEndSite) {
@@ -200,9 +184,8 @@ TEST(BvhReaderErrors, ChannelsInEndSite) {
 }
 
 TEST(BvhReaderErrors, SecondEndSite) {
-  ExpectError(
-      Body("End Site\n{\nOFFSET 0 1 0\n}\nEnd Site\n{\nOFFSET 0 2 0\n}\n"), 10,
-      {"second End Site", "'Hips'"});
+  ExpectError(Body("End Site\n{\nOFFSET 0 1 0\n}\nEnd Site\n{\nOFFSET 0 2 0\n}\n"), 10,
+              {"second End Site", "'Hips'"});
 }
 
 TEST(BvhReaderErrors, EndWithoutSite) {
@@ -222,21 +205,17 @@ TEST(BvhReaderErrors, NoChannelsAnywhere) {
 TEST(BvhReaderErrors, MissingFramesKeyword) {
   ExpectError(std::string(kHierarchy) + "Frame Time: 0.1\n", 17,
               {"expected 'Frames:' after MOTION (line 16)", "'Frame'"});
-  ExpectError(std::string(kHierarchy), 16,
-              {"expected 'Frames:'", "end of file"});
+  ExpectError(std::string(kHierarchy), 16, {"expected 'Frames:'", "end of file"});
 }
 
 TEST(BvhReaderErrors, BadFrameCount) {
   ExpectError(Doc(kFrame0, "two"), 17, {"expected a frame count", "'two'"});
   ExpectError(Doc(kFrame0, "-2"), 17, {"expected a frame count", "'-2'"});
   ExpectError(Doc(kFrame0, "1.5"), 17, {"expected a frame count", "'1.5'"});
-  ExpectError(Doc(kFrame0, "99999999999999999999999"), 17,
-              {"expected a frame count"});
+  ExpectError(Doc(kFrame0, "99999999999999999999999"), 17, {"expected a frame count"});
 }
 
-TEST(BvhReaderErrors, ZeroFrames) {
-  ExpectError(Doc("", "0"), 17, {"no frames"});
-}
+TEST(BvhReaderErrors, ZeroFrames) { ExpectError(Doc("", "0"), 17, {"no frames"}); }
 
 TEST(BvhReaderErrors, AbsurdFrameCountIsRejectedBeforeAllocating) {
   // 9 channels x 10^7 frames = 9 x 10^7 values > 5 x 10^7.
@@ -246,9 +225,8 @@ TEST(BvhReaderErrors, AbsurdFrameCountIsRejectedBeforeAllocating) {
 TEST(BvhReaderErrors, LargeFrameCountWithLittleDataIsTruncation) {
   // Under the value limit, but the data is not there: an error, and the
   // reader must not have reserved 5 million rows on the header's word.
-  ExpectError(
-      Doc(kFrame0, "5000000"), 19,
-      {"truncated MOTION section", "expected 5000000 frames", "found 1"});
+  ExpectError(Doc(kFrame0, "5000000"), 19,
+              {"truncated MOTION section", "expected 5000000 frames", "found 1"});
 }
 
 TEST(BvhReaderErrors, MissingFrameTime) {
@@ -274,8 +252,8 @@ TEST(BvhReaderErrors, DataOnTheFrameTimeLine) {
 TEST(BvhReaderErrors, TruncatedMotion) {
   // Frames: 3 but two frame lines (19, 20) and a trailing blank line.
   ExpectError(Doc(std::string(kFrame0) + kFrame1 + "\n", "3"), 20,
-              {"truncated MOTION section", "expected 3 frames",
-               "'Frames:' at line 17", "found 2", "ends at line 20"});
+              {"truncated MOTION section", "expected 3 frames", "'Frames:' at line 17", "found 2",
+               "ends at line 20"});
 }
 
 TEST(BvhReaderErrors, MotionHeaderWithoutFrames) {
@@ -303,14 +281,11 @@ TEST(BvhReaderErrors, TwoFramesOnOneLine) {
 }
 
 TEST(BvhReaderErrors, NonNumberIsQuoted) {
-  ExpectError(
-      Doc(std::string(kFrame0) + "10 20 30 40 5O 60 70 80 90\n"), 20,
-      {"expected a number (value 5 of frame 2)", "'5O'", "not a number"});
-  ExpectError(Doc("1 2 3 4 5 6 7 8 0x10\n" + std::string(kFrame1)), 19,
-              {"'0x10'"});
+  ExpectError(Doc(std::string(kFrame0) + "10 20 30 40 5O 60 70 80 90\n"), 20,
+              {"expected a number (value 5 of frame 2)", "'5O'", "not a number"});
+  ExpectError(Doc("1 2 3 4 5 6 7 8 0x10\n" + std::string(kFrame1)), 19, {"'0x10'"});
   ExpectError(Doc("1 2 3 4 5 6 7 8 1e\n" + std::string(kFrame1)), 19, {"'1e'"});
-  ExpectError(Doc("1 2 3 4 5 6 7 8 --1\n" + std::string(kFrame1)), 19,
-              {"'--1'"});
+  ExpectError(Doc("1 2 3 4 5 6 7 8 --1\n" + std::string(kFrame1)), 19, {"'--1'"});
 }
 
 TEST(BvhReaderErrors, NonFiniteValues) {
@@ -327,24 +302,20 @@ TEST(BvhReaderErrors, NonFiniteValues) {
 TEST(BvhReaderErrors, ExtraFrames) {
   ExpectError(Doc(std::string(kFrame0) + kFrame1 + "\n" + kFrame1, "2"), 22,
               {"extra frames", "'Frames:' (line 17) says 2"});
-  ExpectError(Doc(std::string(kFrame0) + kFrame1 + "garbage\n", "2"), 21,
-              {"extra frames"});
+  ExpectError(Doc(std::string(kFrame0) + kFrame1 + "garbage\n", "2"), 21, {"extra frames"});
 }
 
 TEST(BvhReaderErrors, NestingDeeperThan256) {
-  std::string text =
-      "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  std::string text = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
   for (int i = 1; i < 300; ++i) {
     text += "JOINT J" + std::to_string(i) + "\n{\nOFFSET 0 1 0\n";
   }
-  const std::string what =
-      ExpectError(text, 6 + 255 * 3, {"nesting deeper than 256"});
+  const std::string what = ExpectError(text, 6 + 255 * 3, {"nesting deeper than 256"});
   EXPECT_NE(what.find("256"), std::string::npos);
 }
 
 TEST(BvhReaderErrors, MoreThan100000Joints) {
-  std::string text =
-      "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  std::string text = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
   text.reserve(100001 * 24);
   for (int i = 1; i <= 100000; ++i) {
     text += "JOINT J" + std::to_string(i) + " { OFFSET 0 1 0 }\n";
@@ -363,10 +334,8 @@ TEST(BvhReaderErrors, ErrorLineNumbersCountCrlfLines) {
 }
 
 TEST(BvhReaderErrors, BinaryGarbageIsQuotedSafely) {
-  const std::string text =
-      "HIERARCHY\nROOT Hips\n{\n\x01\x02\x7f" + std::string(100, 'x') + "\n";
-  const std::string what =
-      ExpectError(text, 4, {"unknown keyword '???xxx", "...'"});
+  const std::string text = "HIERARCHY\nROOT Hips\n{\n\x01\x02\x7f" + std::string(100, 'x') + "\n";
+  const std::string what = ExpectError(text, 4, {"unknown keyword '???xxx", "...'"});
   EXPECT_LT(what.size(), 200u);
 }
 
@@ -378,8 +347,7 @@ TEST(BvhReaderErrors, FileNotFound) {
   } catch (const BvhError& e) {
     EXPECT_EQ(e.line(), 0);
     EXPECT_EQ(e.source(), path);
-    EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot open file", 0), 0u)
-        << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot open file", 0), 0u) << e.what();
   }
 }
 
@@ -399,10 +367,9 @@ TEST(BvhReader, ReadsJointsOffsetsChannelsAndFrames) {
   EXPECT_EQ(doc.joints[0].parent, -1);
   EXPECT_EQ(doc.joints[0].offset, Eigen::Vector3d(0, 90, 0));
   EXPECT_EQ(doc.joints[0].channels,
-            (std::vector<BvhChannel>{
-                BvhChannel::kXposition, BvhChannel::kYposition,
-                BvhChannel::kZposition, BvhChannel::kZrotation,
-                BvhChannel::kXrotation, BvhChannel::kYrotation}));
+            (std::vector<BvhChannel>{BvhChannel::kXposition, BvhChannel::kYposition,
+                                     BvhChannel::kZposition, BvhChannel::kZrotation,
+                                     BvhChannel::kXrotation, BvhChannel::kYrotation}));
   EXPECT_FALSE(doc.joints[0].end_site.has_value());
   EXPECT_EQ(doc.joints[1].name, "Head");
   EXPECT_EQ(doc.joints[1].parent, 0);
@@ -413,8 +380,7 @@ TEST(BvhReader, ReadsJointsOffsetsChannelsAndFrames) {
   EXPECT_NEAR(doc.fps(), 30.0, 1e-4);
   ASSERT_EQ(doc.frames.size(), 2u);
   EXPECT_EQ(doc.frames[0], (std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9}));
-  EXPECT_EQ(doc.frames[1],
-            (std::vector<double>{10, 20, 30, 40, 50, 60, 70, 80, 90}));
+  EXPECT_EQ(doc.frames[1], (std::vector<double>{10, 20, 30, 40, 50, 60, 70, 80, 90}));
 }
 
 TEST(BvhReader, DocumentQueries) {
@@ -440,8 +406,7 @@ TEST(BvhReader, ChannelNames) {
 TEST(BvhReader, SixChannelsOnEveryJointFixture) {
   const BvhDocument doc = ReadBvh(kFixtures + "/six_channels_every_joint.bvh");
   ASSERT_EQ(doc.joints.size(), 3u);
-  for (const BvhJoint& j : doc.joints)
-    EXPECT_EQ(j.channels.size(), 6u) << j.name;
+  for (const BvhJoint& j : doc.joints) EXPECT_EQ(j.channels.size(), 6u) << j.name;
   EXPECT_EQ(doc.ChannelCount(), 18u);
   ASSERT_EQ(doc.frames.size(), 3u);
   // Spine's position channels are stored raw; its OFFSET stays as written.
@@ -457,26 +422,24 @@ TEST(BvhReader, CrlfTabsScientificNotationFixture) {
   EXPECT_EQ(doc.joints[0].name, "Hips");  // no '\r' left in names
   EXPECT_EQ(doc.joints[1].name, "Spine");
   EXPECT_EQ(doc.joints[0].offset, Eigen::Vector3d(0, 1e-5, -2e3));
-  EXPECT_EQ(doc.joints[1].offset,
-            Eigen::Vector3d(12.0259, -0.162853, 1.93176e-5));
+  EXPECT_EQ(doc.joints[1].offset, Eigen::Vector3d(12.0259, -0.162853, 1.93176e-5));
   EXPECT_EQ(*doc.joints[1].end_site, Eigen::Vector3d(0, 4.5, -1.5e-2));
   EXPECT_DOUBLE_EQ(doc.frame_time, 8.333333e-3);
   ASSERT_EQ(doc.frames.size(), 2u);
-  EXPECT_EQ(doc.frames[0], (std::vector<double>{-6.6353, 39.0766, 9.1128, 1e-5,
-                                                1.93176e-5, -2e3, 0, 0, 0}));
-  EXPECT_EQ(doc.frames[1],
-            (std::vector<double>{6.6353, -39.0766, 91.128, -1e-5, 1.93176e-5,
-                                 2e3, 1.5, -2.5, 3.25}));
+  EXPECT_EQ(doc.frames[0],
+            (std::vector<double>{-6.6353, 39.0766, 9.1128, 1e-5, 1.93176e-5, -2e3, 0, 0, 0}));
+  EXPECT_EQ(doc.frames[1], (std::vector<double>{6.6353, -39.0766, 91.128, -1e-5, 1.93176e-5, 2e3,
+                                                1.5, -2.5, 3.25}));
 }
 
 TEST(BvhReader, ZyxOrderFixture) {
   const BvhDocument doc = ReadBvh(kFixtures + "/zyx_order.bvh");
-  const std::vector<BvhChannel> zyx = {
-      BvhChannel::kZrotation, BvhChannel::kYrotation, BvhChannel::kXrotation};
+  const std::vector<BvhChannel> zyx = {BvhChannel::kZrotation, BvhChannel::kYrotation,
+                                       BvhChannel::kXrotation};
   ASSERT_EQ(doc.joints.size(), 3u);
-  EXPECT_EQ(std::vector<BvhChannel>(doc.joints[0].channels.begin() + 3,
-                                    doc.joints[0].channels.end()),
-            zyx);
+  EXPECT_EQ(
+      std::vector<BvhChannel>(doc.joints[0].channels.begin() + 3, doc.joints[0].channels.end()),
+      zyx);
   EXPECT_EQ(doc.joints[1].channels, zyx);
   EXPECT_EQ(doc.joints[2].channels, zyx);
   EXPECT_EQ(doc.joints[2].parent, 1);
@@ -498,14 +461,11 @@ TEST(BvhReader, AnyChannelCountAndOrderOnAnyJoint) {
   ASSERT_EQ(doc.joints.size(), 4u);
   EXPECT_TRUE(doc.joints[0].channels.empty());
   EXPECT_EQ(doc.joints[1].channels,
-            (std::vector<BvhChannel>{
-                BvhChannel::kYposition, BvhChannel::kYrotation,
-                BvhChannel::kXposition, BvhChannel::kZrotation}));
-  EXPECT_EQ(doc.joints[2].channels,
-            std::vector<BvhChannel>{BvhChannel::kXrotation});
+            (std::vector<BvhChannel>{BvhChannel::kYposition, BvhChannel::kYrotation,
+                                     BvhChannel::kXposition, BvhChannel::kZrotation}));
+  EXPECT_EQ(doc.joints[2].channels, std::vector<BvhChannel>{BvhChannel::kXrotation});
   EXPECT_EQ(doc.joints[3].channels,
-            (std::vector<BvhChannel>{BvhChannel::kZposition,
-                                     BvhChannel::kXrotation}));
+            (std::vector<BvhChannel>{BvhChannel::kZposition, BvhChannel::kXrotation}));
   EXPECT_EQ(doc.FirstChannelOf(1), 0u);
   EXPECT_EQ(doc.FirstChannelOf(3), 5u);
   EXPECT_EQ(doc.frames[1], (std::vector<double>{91, 46, 2, -31, 16, 8, -8.5}));
@@ -538,17 +498,14 @@ TEST(BvhReader, NoTrailingNewline) {
 }
 
 TEST(BvhReader, ScientificNotationAndSigns) {
-  const BvhDocument doc =
-      ParseBvh(Doc("1e-5 1.93176e-005 -2E+3 +4 -0 .5 5. 1E2 -1.5e-300\n" +
-                   std::string(kFrame1)),
-               "m");
-  EXPECT_EQ(doc.frames[0], (std::vector<double>{1e-5, 1.93176e-5, -2e3, 4, -0.0,
-                                                0.5, 5, 100, -1.5e-300}));
+  const BvhDocument doc = ParseBvh(
+      Doc("1e-5 1.93176e-005 -2E+3 +4 -0 .5 5. 1E2 -1.5e-300\n" + std::string(kFrame1)), "m");
+  EXPECT_EQ(doc.frames[0],
+            (std::vector<double>{1e-5, 1.93176e-5, -2e3, 4, -0.0, 0.5, 5, 100, -1.5e-300}));
 }
 
 TEST(BvhReader, Utf8ByteOrderMarkIsSkipped) {
-  const BvhDocument doc =
-      ParseBvh("\xEF\xBB\xBF" + Doc(std::string(kFrame0) + kFrame1), "m");
+  const BvhDocument doc = ParseBvh("\xEF\xBB\xBF" + Doc(std::string(kFrame0) + kFrame1), "m");
   EXPECT_EQ(doc.joints.size(), 2u);
 }
 
@@ -570,8 +527,7 @@ TEST(BvhReader, KeywordsAndChannelNamesIgnoreCase) {
       "2\n",
       "m");
   EXPECT_EQ(doc.joints[0].channels,
-            (std::vector<BvhChannel>{BvhChannel::kXposition,
-                                     BvhChannel::kZrotation}));
+            (std::vector<BvhChannel>{BvhChannel::kXposition, BvhChannel::kZrotation}));
 }
 
 TEST(BvhReader, SeveralRoots) {
@@ -585,8 +541,7 @@ TEST(BvhReader, SeveralRoots) {
 }
 
 TEST(BvhReader, DeepChainWithin256Levels) {
-  std::string text =
-      "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  std::string text = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
   for (int i = 1; i < 255; ++i) {
     text += "JOINT J" + std::to_string(i) + "\n{\nOFFSET 0 1 0\n";
   }
@@ -598,9 +553,7 @@ TEST(BvhReader, DeepChainWithin256Levels) {
 }
 
 TEST(BvhReader, ExactFrameTimeOfOneSecond) {
-  EXPECT_EQ(
-      ParseBvh(Doc(std::string(kFrame0) + kFrame1, "2", "1.0"), "m").frame_time,
-      1.0);
+  EXPECT_EQ(ParseBvh(Doc(std::string(kFrame0) + kFrame1, "2", "1.0"), "m").frame_time, 1.0);
 }
 
 // Inputs that end inside every construct, as the fuzzer's reductions do.
@@ -608,15 +561,12 @@ TEST(BvhReader, ExactFrameTimeOfOneSecond) {
 // crashing input it finds is added here as a regression test.
 TEST(BvhReaderFuzzRegressions, HeaderOnlyAndTruncatedTokens) {
   for (const std::string& text :
-       {std::string("HIERARCHY"), std::string("HIERARCHY\nROOT"),
-        std::string("HIERARCHY\nROOT A{"), std::string("HIERARCHY\nROOT A{End"),
-        std::string("HIERARCHY\nROOT A{OFFSET 0 0 0}MOTION"),
-        std::string(
-            "HIERARCHY\nROOT A{OFFSET 0 0 0 CHANNELS 1 Xrotation}MOTION\n"
-            "Frames: 1\nFrame Time: 0.1"),
-        std::string(
-            "HIERARCHY\nROOT A{OFFSET 0 0 0 CHANNELS 1 Xrotation}MOTION\n"
-            "Frames: 1\nFrame Time: 0.1\n\r"),
+       {std::string("HIERARCHY"), std::string("HIERARCHY\nROOT"), std::string("HIERARCHY\nROOT A{"),
+        std::string("HIERARCHY\nROOT A{End"), std::string("HIERARCHY\nROOT A{OFFSET 0 0 0}MOTION"),
+        std::string("HIERARCHY\nROOT A{OFFSET 0 0 0 CHANNELS 1 Xrotation}MOTION\n"
+                    "Frames: 1\nFrame Time: 0.1"),
+        std::string("HIERARCHY\nROOT A{OFFSET 0 0 0 CHANNELS 1 Xrotation}MOTION\n"
+                    "Frames: 1\nFrame Time: 0.1\n\r"),
         std::string("HIERARCHY\0ROOT", 14)}) {
     EXPECT_THROW(ParseBvh(text, "fuzz"), BvhError) << text;
   }

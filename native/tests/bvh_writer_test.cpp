@@ -22,15 +22,13 @@ BvhDocument SmallDocument() {
   BvhJoint hips;
   hips.name = "Hips";
   hips.offset = {0, 90, 0};
-  hips.channels = {BvhChannel::kXposition, BvhChannel::kYposition,
-                   BvhChannel::kZposition, BvhChannel::kZrotation,
-                   BvhChannel::kXrotation, BvhChannel::kYrotation};
+  hips.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition,
+                   BvhChannel::kZrotation, BvhChannel::kXrotation, BvhChannel::kYrotation};
   BvhJoint spine;
   spine.name = "Spine";
   spine.parent = 0;
   spine.offset = {0, 10, 0.5};
-  spine.channels = {BvhChannel::kZrotation, BvhChannel::kYrotation,
-                    BvhChannel::kXrotation};
+  spine.channels = {BvhChannel::kZrotation, BvhChannel::kYrotation, BvhChannel::kXrotation};
   BvhJoint head;
   head.name = "Head";
   head.parent = 1;
@@ -60,8 +58,7 @@ void ExpectSameDocument(const BvhDocument& a, const BvhDocument& b) {
     EXPECT_EQ(x.name, y.name);
     EXPECT_EQ(x.parent, y.parent) << x.name;
     EXPECT_EQ(x.channels, y.channels) << x.name;
-    for (int i = 0; i < 3; ++i)
-      EXPECT_TRUE(near(x.offset[i], y.offset[i])) << x.name;
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(near(x.offset[i], y.offset[i])) << x.name;
     ASSERT_EQ(x.end_site.has_value(), y.end_site.has_value()) << x.name;
     if (x.end_site) {
       for (int i = 0; i < 3; ++i) {
@@ -75,8 +72,7 @@ void ExpectSameDocument(const BvhDocument& a, const BvhDocument& b) {
     ASSERT_EQ(a.frames[f].size(), b.frames[f].size()) << "frame " << f;
     for (std::size_t c = 0; c < a.frames[f].size(); ++c) {
       ASSERT_TRUE(near(a.frames[f][c], b.frames[f][c]))
-          << "frame " << f << " value " << c << ": " << a.frames[f][c] << " vs "
-          << b.frames[f][c];
+          << "frame " << f << " value " << c << ": " << a.frames[f][c] << " vs " << b.frames[f][c];
     }
   }
 }
@@ -84,8 +80,7 @@ void ExpectSameDocument(const BvhDocument& a, const BvhDocument& b) {
 void ExpectInvalid(const BvhDocument& doc, const std::string& part) {
   try {
     WriteBvhText(doc);
-    ADD_FAILURE() << "no std::invalid_argument; expected one mentioning "
-                  << part;
+    ADD_FAILURE() << "no std::invalid_argument; expected one mentioning " << part;
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
   }
@@ -143,8 +138,7 @@ TEST(BvhWriterErrors, FrameTimeNotPositive) {
 }
 
 TEST(BvhWriterErrors, UnwritablePath) {
-  EXPECT_THROW(WriteBvh(SmallDocument(), "/nonexistent-dir/x/out.bvh"),
-               std::runtime_error);
+  EXPECT_THROW(WriteBvh(SmallDocument(), "/nonexistent-dir/x/out.bvh"), std::runtime_error);
 }
 
 // --- Layout
@@ -206,8 +200,7 @@ TEST(BvhWriter, ParentFirstOrderThatIsNotDepthFirstIsWrittenDepthFirst) {
   EXPECT_EQ(back.joints[2].parent, 1);
   EXPECT_EQ(back.joints[3].name, "LeftLeg");
   EXPECT_EQ(back.joints[3].parent, 0);
-  EXPECT_EQ(back.frames[0],
-            (std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 9}));
+  EXPECT_EQ(back.frames[0], (std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 9}));
 }
 
 TEST(BvhWriter, DeepChainIsWrittenWithoutRecursion) {
@@ -247,9 +240,8 @@ TEST(BvhWriter, RoundTripOfADocumentBuiltInCode) {
 }
 
 TEST(BvhWriter, RoundTripOfEveryFixture) {
-  for (const char* name :
-       {"six_channels_every_joint.bvh", "crlf_tabs_scientific.bvh",
-        "zyx_order.bvh", "end_sites.bvh", "mixed_channel_counts.bvh"}) {
+  for (const char* name : {"six_channels_every_joint.bvh", "crlf_tabs_scientific.bvh",
+                           "zyx_order.bvh", "end_sites.bvh", "mixed_channel_counts.bvh"}) {
     SCOPED_TRACE(name);
     const BvhDocument doc = ReadBvh(kFixtures + "/" + name);
     const std::string text = WriteBvhText(doc);

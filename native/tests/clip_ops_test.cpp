@@ -89,6 +89,37 @@ TEST(MirrorClip, ComOfTheMirroredClipIsTheMirroredCom) {
   }
 }
 
+TEST(WithoutTwist, KeepsEveryJointAndTailPosition) {
+  const RigClip clip = RandomClip(20, 11);
+  const RigClip untwisted = WithoutTwist(clip);
+  ASSERT_EQ(untwisted.frame_count(), clip.frame_count());
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    const RigGlobalPose a = ForwardKinematics(clip.skeleton, clip.poses[f]);
+    const RigGlobalPose b = ForwardKinematics(untwisted.skeleton, untwisted.poses[f]);
+    for (int j = 0; j < kRigJointCount; ++j) {
+      EXPECT_LT((a.joint_positions[j] - b.joint_positions[j]).norm(), 1e-9) << "frame " << f;
+      EXPECT_LT((a.tail_positions[j] - b.tail_positions[j]).norm(), 1e-9) << "frame " << f;
+    }
+  }
+}
+
+TEST(WithoutTwist, RemovesTwistAboutTheBoneAxis) {
+  RigClip clip;
+  clip.skeleton = DefaultRigSkeleton();
+  RigPose pose;
+  // Twist the left forearm about its own axis (+X at rest): no position moves.
+  pose.local_rotations[kLeftForeArm] =
+      Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitX()));
+  clip.poses = {pose};
+  const RigClip untwisted = WithoutTwist(clip);
+  EXPECT_LT(untwisted.poses[0].local_rotations[kLeftForeArm].angularDistance(
+                Eigen::Quaterniond::Identity()),
+            1e-9);
+  // Hips and Spine are kept as they are.
+  EXPECT_EQ(untwisted.poses[0].local_rotations[kHips].coeffs(),
+            pose.local_rotations[kHips].coeffs());
+}
+
 TEST(LowestFootHeights, RestPoseOfTheDefaultRigStandsOnTheFloor) {
   RigClip clip;
   clip.skeleton = DefaultRigSkeleton();

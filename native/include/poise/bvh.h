@@ -45,8 +45,8 @@ const char* BvhChannelName(BvhChannel channel);
 
 struct BvhJoint {
   std::string name;
-  int parent = -1;              // index into BvhDocument::joints, -1 for roots
-  Eigen::Vector3d offset{0, 0, 0};  // OFFSET, file units, in the parent frame
+  int parent = -1;                   // index into BvhDocument::joints, -1 for roots
+  Eigen::Vector3d offset{0, 0, 0};   // OFFSET, file units, in the parent frame
   std::vector<BvhChannel> channels;  // in file order
   // OFFSET of the `End Site` child, if the joint has one.
   std::optional<Eigen::Vector3d> end_site;

@@ -14,6 +14,16 @@ double FloorHeight(const RigClip& clip);
 // Moves the clip vertically so that its floor is at z = 0.
 void PutOnFloor(RigClip* clip);
 
+// The same motion with every bone below Spine re-rotated by the least
+// rotation from its parent that points it at its tail: joint and tail
+// positions are unchanged, the twist of each bone about its own axis is
+// dropped. Retargeting keeps the source's twist, but sources define it in
+// their own rest conventions (CMU's all-bones-along-X rest vs a T-pose); the
+// data set and the evaluation use this form so that a rotation means the same
+// thing whatever skeleton it came from. Hips and Spine are kept.
+RigClip WithoutTwist(const RigClip& clip);
+RigPose WithoutTwist(const RigSkeleton& skeleton, const RigPose& pose);
+
 // The clip reflected through the world's X = 0 plane, with left and right
 // joints swapped (x -> -x); a valid capture of the mirror-image motion.
 RigClip MirrorClip(const RigClip& clip);

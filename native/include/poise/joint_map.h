@@ -39,9 +39,7 @@ struct JointMap {
   std::array<SourcePoint, kRigJointCount> tails;
   std::vector<std::string> notes;  // what was guessed, for `poise inspect`
 
-  JointMap() {
-    joints.fill(-1);
-  }
+  JointMap() { joints.fill(-1); }
 };
 
 // A skeleton that cannot be put on the rig; what() lists the rig joints that

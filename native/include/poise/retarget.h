@@ -48,7 +48,7 @@ struct RetargetReport {
   // source frame rate, metres: mean over joints and frames, and the maximum.
   double mean_joint_error_m = 0;
   double max_joint_error_m = 0;
-  int worst_joint = 0;  // rig joint with the largest error
+  int worst_joint = 0;      // rig joint with the largest error
   int frames_over_3cm = 0;  // source frames where some rig joint is off by > 3 cm
   // Same for the end points (head top, hand tips, toe tips).
   double mean_tail_error_m = 0;

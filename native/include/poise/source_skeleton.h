@@ -57,8 +57,8 @@ class SourceSkeleton {
 
   struct Layout {
     int first_channel = 0;
-    std::vector<int> rotation_axes;     // 0 X, 1 Y, 2 Z, in file order
-    std::vector<int> rotation_columns;  // value index of each rotation channel
+    std::vector<int> rotation_axes;          // 0 X, 1 Y, 2 Z, in file order
+    std::vector<int> rotation_columns;       // value index of each rotation channel
     int position_columns[3] = {-1, -1, -1};  // value index of X/Y/Z position, -1 if absent
   };
   const BvhDocument* doc_;

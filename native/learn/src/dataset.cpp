@@ -86,9 +86,12 @@ std::vector<std::array<float, 2>> FootContacts(const RigClip& clip) {
       const int foot = side == 0 ? kLeftFoot : kRightFoot;
       bool planted = false;
       for (bool tail : {false, true}) {
-        auto at = [&](size_t i) { return tail ? g[i].tail_positions[foot] : g[i].joint_positions[foot]; };
+        auto at = [&](size_t i) {
+          return tail ? g[i].tail_positions[foot] : g[i].joint_positions[foot];
+        };
         const Eigen::Vector3d p = at(f);
-        const Eigen::Vector3d v = (at(next) - at(prev)) * (RigClip::kFps / std::max<size_t>(1, next - prev));
+        const Eigen::Vector3d v =
+            (at(next) - at(prev)) * (RigClip::kFps / std::max<size_t>(1, next - prev));
         if (p.z() < kContactHeight && std::hypot(v.x(), v.y()) < kContactSpeed) planted = true;
       }
       contacts[f][side] = planted ? 1.f : 0.f;
@@ -104,7 +107,8 @@ void PrepareDataClip(const FeatureLayout& layout, DataClip* c) {
   c->world_features.assign(static_cast<size_t>(n) * p, 0.f);
   c->hips_world.resize(n);
   for (int f = 0; f < n; ++f) {
-    EncodePose(layout, c->clip.poses[f], BodyFrame{}, &c->world_features[static_cast<size_t>(f) * p]);
+    EncodePose(layout, c->clip.poses[f], BodyFrame{},
+               &c->world_features[static_cast<size_t>(f) * p]);
     c->hips_world[f] = c->clip.poses[f].local_rotations[kHips];
   }
 }
@@ -113,7 +117,7 @@ DataClip LoadDataClip(const std::string& path, const FeatureLayout& layout) {
   DataClip c;
   c.path = path;
   c.category = CategoryOf(path);
-  c.clip = LoadRigClip(path).clip;
+  c.clip = WithoutTwist(LoadRigClip(path).clip);
   PutOnFloor(&c.clip);
   PrepareDataClip(layout, &c);
   return c;

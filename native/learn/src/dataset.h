@@ -25,10 +25,10 @@ struct DataClip {
   std::string category;  // from manifest.csv, or "uncategorised"
   bool mirrored = false;
   RigClip clip;
-  std::vector<Eigen::Vector3d> com;                // per frame, world
-  std::vector<std::array<float, 2>> contacts;      // left, right foot: 1 = planted
-  std::vector<float> world_features;               // per frame, pose_size, in the identity frame
-  std::vector<Eigen::Quaterniond> hips_world;      // per frame
+  std::vector<Eigen::Vector3d> com;            // per frame, world
+  std::vector<std::array<float, 2>> contacts;  // left, right foot: 1 = planted
+  std::vector<float> world_features;           // per frame, pose_size, in the identity frame
+  std::vector<Eigen::Quaterniond> hips_world;  // per frame
 };
 
 struct DataSetOptions {

@@ -20,8 +20,8 @@ constexpr double kOutOfDistributionSigma = 6.0;
 
 class ModelMethod : public Method {
  public:
-  ModelMethod(std::shared_ptr<const Model> model, std::string name)
-      : model_(std::move(model)), name_(std::move(name)) {}
+  ModelMethod(std::shared_ptr<const Model> model, std::string name, GeneratorOptions options)
+      : model_(std::move(model)), name_(std::move(name)), options_(options) {}
   std::string name() const override { return name_; }
   RigSkeleton skeleton(const RigClip&) const override { return model_->skeleton(); }
 
@@ -30,16 +30,17 @@ class ModelMethod : public Method {
     GeneratorStats stats;
     std::vector<RigPose> out;
     if (teacher) {
-      MotionGenerator generator(model_);
+      MotionGenerator generator(model_, options_);
       const int h = model_->history();
       for (int f = 0; f < static_cast<int>(com.size()); ++f) {
         const int begin = std::max(0, f - h), end = std::max(1, f);
-        generator.Reset(std::vector<RigPose>(truth.poses.begin() + begin, truth.poses.begin() + end));
+        generator.Reset(
+            std::vector<RigPose>(truth.poses.begin() + begin, truth.poses.begin() + end));
         out.push_back(generator.Step(com, f));
       }
       stats = generator.stats();
     } else {
-      out = GenerateMotion(model_, com, {truth.poses.front()}, {}, {}, &stats);
+      out = GenerateMotion(model_, com, {truth.poses.front()}, options_, {}, &stats);
     }
     *out_non_finite = stats.non_finite_frames;
     return out;
@@ -67,6 +68,7 @@ class ModelMethod : public Method {
  private:
   std::shared_ptr<const Model> model_;
   std::string name_;
+  GeneratorOptions options_;
 };
 
 // Offsets (frames) of the COM samples that describe a trajectory window.
@@ -122,6 +124,8 @@ class NearestNeighbourBaseline : public Method {
       Eigen::Index best;
       (key_norms_.transpose() - 2.0f * keys_.transpose() * query).minCoeff(&best);
       previous = DecodePose(layout_, poses_.col(best).data(), frame);
+      // The same COM constraint the generator applies (GeneratorOptions::com_correction).
+      previous.root_position += com[t] - CenterOfMass(truth.skeleton, previous);
       out.push_back(previous);
     }
     *out_non_finite = 0;
@@ -135,8 +139,9 @@ class NearestNeighbourBaseline : public Method {
   std::vector<RigSkeleton> skeletons_;
 };
 
-std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name) {
-  return std::make_unique<ModelMethod>(std::move(model), std::move(name));
+std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name,
+                                        GeneratorOptions options) {
+  return std::make_unique<ModelMethod>(std::move(model), std::move(name), options);
 }
 
 std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string>& training_files) {
@@ -144,7 +149,7 @@ std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string
 }
 
 ClipScore ScoreClip(const Method& method, const std::string& path, bool teacher) {
-  RigClip truth = LoadRigClip(path).clip;
+  RigClip truth = WithoutTwist(LoadRigClip(path).clip);  // as in the data set
   PutOnFloor(&truth);
   const std::vector<Eigen::Vector3d> com = CenterOfMassTrack(truth);
   ClipScore s;
@@ -174,8 +179,8 @@ namespace {
 struct Aggregate {
   int clips = 0;
   long frames = 0;
-  double angle = 0, position = 0, relative = 0, com_mean = 0, com_max = 0, skate = 0, skate_truth = 0,
-         jerk = 0, jerk_truth = 0;
+  double angle = 0, position = 0, relative = 0, com_mean = 0, com_max = 0, skate = 0,
+         skate_truth = 0, jerk = 0, jerk_truth = 0;
   long non_finite = 0, ood = 0;
   void Add(const ClipScore& s) {
     const double w = s.frames;
@@ -214,10 +219,10 @@ std::string ScoreTables(const std::vector<ClipScore>& scores) {
   for (const auto& [category, rows] : table) {
     for (const auto& [key, a] : rows) {
       const double w = std::max<long>(1, a.frames);
-      out << "| " << category << " | " << key.first << " | " << key.second << " | " << a.clips << " | "
-          << a.frames << " | " << a.angle / w << " | " << a.position / w << " | " << a.relative / w
-          << " | " << a.com_mean / w << " | " << a.com_max << " | " << a.skate / w << " / "
-          << a.skate_truth / w << " | " << a.jerk / w << " / " << a.jerk_truth / w << " | "
+      out << "| " << category << " | " << key.first << " | " << key.second << " | " << a.clips
+          << " | " << a.frames << " | " << a.angle / w << " | " << a.position / w << " | "
+          << a.relative / w << " | " << a.com_mean / w << " | " << a.com_max << " | " << a.skate / w
+          << " / " << a.skate_truth / w << " | " << a.jerk / w << " / " << a.jerk_truth / w << " | "
           << a.non_finite << " | " << a.ood << " |\n";
     }
   }
@@ -227,13 +232,21 @@ std::string ScoreTables(const std::vector<ClipScore>& scores) {
 std::string ScoresJson(const std::vector<ClipScore>& scores) {
   nlohmann::json all = nlohmann::json::array();
   for (const ClipScore& s : scores) {
-    all.push_back({{"path", s.path}, {"category", s.category}, {"method", s.method},
-                   {"setting", s.setting}, {"frames", s.frames},
-                   {"joint_angle_deg", s.pose.joint_angle_deg}, {"position_cm", s.pose.position_cm},
-                   {"root_relative_cm", s.pose.root_relative_cm}, {"com_mean_cm", s.com_mean_cm},
-                   {"com_max_cm", s.com_max_cm}, {"foot_skating_cm_s", s.skating_cm_s},
-                   {"foot_skating_truth_cm_s", s.skating_truth_cm_s}, {"jerk", s.jerk},
-                   {"jerk_truth", s.jerk_truth}, {"non_finite_frames", s.non_finite_frames},
+    all.push_back({{"path", s.path},
+                   {"category", s.category},
+                   {"method", s.method},
+                   {"setting", s.setting},
+                   {"frames", s.frames},
+                   {"joint_angle_deg", s.pose.joint_angle_deg},
+                   {"position_cm", s.pose.position_cm},
+                   {"root_relative_cm", s.pose.root_relative_cm},
+                   {"com_mean_cm", s.com_mean_cm},
+                   {"com_max_cm", s.com_max_cm},
+                   {"foot_skating_cm_s", s.skating_cm_s},
+                   {"foot_skating_truth_cm_s", s.skating_truth_cm_s},
+                   {"jerk", s.jerk},
+                   {"jerk_truth", s.jerk_truth},
+                   {"non_finite_frames", s.non_finite_frames},
                    {"out_of_distribution_frames", s.out_of_distribution_frames}});
   }
   return all.dump(1);

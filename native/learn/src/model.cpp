@@ -19,7 +19,9 @@ uint64_t Fnv1a(const char* data, size_t size) {
   return h;
 }
 
-nlohmann::json VectorJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json VectorJson(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 Eigen::Vector3d JsonVector(const nlohmann::json& j) {
   return Eigen::Vector3d(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>());
 }
@@ -30,7 +32,11 @@ nlohmann::json SkeletonJson(const RigSkeleton& s) {
     offsets.push_back(VectorJson(s.offsets[j]));
     ends.push_back(VectorJson(s.end_offsets[j]));
   }
-  return {{"joints", kRigJointCount}, {"offsets", offsets}, {"end_offsets", ends}, {"units", "m"}, {"up", "Z"}};
+  return {{"joints", kRigJointCount},
+          {"offsets", offsets},
+          {"end_offsets", ends},
+          {"units", "m"},
+          {"up", "Z"}};
 }
 
 nlohmann::json PoseJson(const RigPose& p) {
@@ -80,7 +86,8 @@ class Reader {
 
 std::vector<std::pair<std::string, torch::Tensor>> NamedTensors(ModelImpl& impl) {
   std::vector<std::pair<std::string, torch::Tensor>> out;
-  for (const auto& item : impl.network->named_parameters()) out.emplace_back(item.key(), item.value());
+  for (const auto& item : impl.network->named_parameters())
+    out.emplace_back(item.key(), item.value());
   out.emplace_back("norm.pose_mean", impl.norm.pose_mean);
   out.emplace_back("norm.pose_std", impl.norm.pose_std);
   out.emplace_back("norm.com_mean", impl.norm.com_mean);
@@ -91,9 +98,9 @@ std::vector<std::pair<std::string, torch::Tensor>> NamedTensors(ModelImpl& impl)
 }
 
 nlohmann::json ArchitectureJson(const PoseNetworkOptions& o) {
-  return {{"pose_size", o.pose_size}, {"history", o.history}, {"com_size", o.com_size},
-          {"output_size", o.output_size}, {"hidden", o.hidden}, {"kernel", o.kernel},
-          {"channels", o.channels}, {"fc_relu", o.fc_relu}, {"dropout", o.dropout}};
+  return {{"pose_size", o.pose_size},     {"history", o.history}, {"com_size", o.com_size},
+          {"output_size", o.output_size}, {"hidden", o.hidden},   {"kernel", o.kernel},
+          {"channels", o.channels},       {"fc_relu", o.fc_relu}, {"dropout", o.dropout}};
 }
 
 PoseNetworkOptions ArchitectureFromJson(const nlohmann::json& j) {
@@ -153,7 +160,8 @@ std::string Model::Describe() const {
   std::ostringstream out;
   out << "Poise model, preset " << preset() << ", history " << history() << " frames, "
       << impl_->network_options.output_size << " outputs";
-  if (impl_->training.contains("summary")) out << "; " << impl_->training["summary"].get<std::string>();
+  if (impl_->training.contains("summary"))
+    out << "; " << impl_->training["summary"].get<std::string>();
   return out.str();
 }
 
@@ -166,8 +174,9 @@ void Model::Save(const std::string& path) const {
       {"rig", SkeletonJson(impl.skeleton)},
       {"standing_pose", PoseJson(impl.standing_pose)},
       {"architecture", ArchitectureJson(impl.network_options)},
-      {"features", {{"frame", "previous root on the floor, its heading"},
-                    {"rotations", impl.layout.preset == Preset::kPaper ? "axis-angle" : "6D"}}},
+      {"features",
+       {{"frame", "previous root on the floor, its heading"},
+        {"rotations", impl.layout.preset == Preset::kPaper ? "axis-angle" : "6D"}}},
       {"training", impl.training},
   };
   std::string out(kMagic, sizeof(kMagic));
@@ -201,7 +210,8 @@ void Model::Save(const std::string& path) const {
 std::shared_ptr<Model> Model::Load(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) {
-    throw ModelError(path + ": no such model file; pass --model PATH or train one with `poise train`");
+    throw ModelError(path +
+                     ": no such model file; pass --model PATH or train one with `poise train`");
   }
   const std::string data((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
@@ -230,11 +240,13 @@ std::shared_ptr<Model> Model::Load(const std::string& path) {
   }
   std::unique_ptr<ModelImpl> impl;
   try {
-    FeatureLayout layout = FeatureLayout::For(ParsePreset(header.at("preset")), header.at("history"));
+    FeatureLayout layout =
+        FeatureLayout::For(ParsePreset(header.at("preset")), header.at("history"));
     layout.com_offsets = header.at("com_offsets").get<std::vector<int>>();
     impl = std::make_unique<ModelImpl>(layout, ArchitectureFromJson(header.at("architecture")));
     const auto& rig = header.at("rig");
-    if (rig.at("joints") != kRigJointCount) throw ModelError(path + ": the model is for another rig");
+    if (rig.at("joints") != kRigJointCount)
+      throw ModelError(path + ": the model is for another rig");
     for (int j = 0; j < kRigJointCount; ++j) {
       impl->skeleton.offsets[j] = JsonVector(rig.at("offsets").at(j));
       impl->skeleton.end_offsets[j] = JsonVector(rig.at("end_offsets").at(j));
@@ -243,13 +255,15 @@ std::shared_ptr<Model> Model::Load(const std::string& path) {
     impl->standing_pose.root_position = JsonVector(standing.at("root"));
     for (int j = 0; j < kRigJointCount; ++j) {
       const auto& q = standing.at("rotations").at(j);
-      impl->standing_pose.local_rotations[j] = Eigen::Quaterniond(q.at(0), q.at(1), q.at(2), q.at(3)).normalized();
+      impl->standing_pose.local_rotations[j] =
+          Eigen::Quaterniond(q.at(0), q.at(1), q.at(2), q.at(3)).normalized();
     }
     impl->training = header.value("training", nlohmann::json::object());
   } catch (const ModelError&) {
     throw;
   } catch (const std::exception& e) {
-    throw ModelError(path + ": the model header is incomplete or of another version (" + e.what() + ")");
+    throw ModelError(path + ": the model header is incomplete or of another version (" + e.what() +
+                     ")");
   }
   auto tensors = NamedTensors(*impl);
   const uint32_t count = in.Get<uint32_t>("the tensor count");
@@ -261,7 +275,8 @@ std::shared_ptr<Model> Model::Load(const std::string& path) {
   for (auto& [name, tensor] : tensors) {
     const uint32_t name_size = in.Get<uint32_t>("a tensor name");
     const std::string stored = in.Bytes(name_size, "a tensor name");
-    if (stored != name) throw ModelError(path + ": expected tensor '" + name + "', found '" + stored + "'");
+    if (stored != name)
+      throw ModelError(path + ": expected tensor '" + name + "', found '" + stored + "'");
     const uint32_t rank = in.Get<uint32_t>("a tensor shape");
     std::vector<int64_t> dims;
     for (uint32_t d = 0; d < rank && d < 8; ++d) dims.push_back(in.Get<int64_t>("a tensor shape"));
@@ -269,11 +284,13 @@ std::shared_ptr<Model> Model::Load(const std::string& path) {
       throw ModelError(path + ": tensor '" + name + "' has the wrong shape for the architecture");
     }
     const std::string bytes = in.Bytes(tensor.numel() * sizeof(float), "tensor data");
-    tensor.copy_(torch::from_blob(const_cast<char*>(bytes.data()), tensor.sizes(), torch::kFloat32));
+    tensor.copy_(
+        torch::from_blob(const_cast<char*>(bytes.data()), tensor.sizes(), torch::kFloat32));
   }
   if (in.pos() + 8 != data.size()) throw ModelError(path + ": unexpected bytes after the tensors");
   if (Fnv1a(data.data(), data.size() - 8) != stored_hash) {
-    throw ModelError(path + ": the model file is corrupt (checksum mismatch); re-copy or re-train it");
+    throw ModelError(path +
+                     ": the model file is corrupt (checksum mismatch); re-copy or re-train it");
   }
   impl->network->eval();
   return ModelImpl::MakeModel(std::move(impl));

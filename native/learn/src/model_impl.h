@@ -2,12 +2,13 @@
 // normalisation and rig.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
+#include <nlohmann/json.hpp>
+
+#include "poise/model.h"
 #include "pose_features.h"
 #include "pose_network.h"
-#include "poise/model.h"
 
 namespace poise {
 

@@ -5,7 +5,6 @@
 #include "model_impl.h"
 #include "poise/center_of_mass.h"
 #include "poise/kinematics.h"
-#include "poise/leg_ik.h"
 
 namespace poise {
 namespace {
@@ -16,8 +15,6 @@ bool IsFinite(const RigPose& pose) {
   return ok;
 }
 
-// A foot unlocks when the model lets go or the lock would overstretch the leg.
-constexpr double kContactOn = 0.6, kContactOff = 0.4;
 
 }  // namespace
 
@@ -43,7 +40,8 @@ void MotionGenerator::Reset(const std::vector<RigPose>& history) {
   if (history.empty()) throw std::invalid_argument("Reset needs at least one pose");
   const int h = model_->history();
   history_.clear();
-  for (int k = 0; k < h - static_cast<int>(history.size()); ++k) history_.push_back(history.front());
+  for (int k = 0; k < h - static_cast<int>(history.size()); ++k)
+    history_.push_back(history.front());
   const size_t first = history.size() > static_cast<size_t>(h) ? history.size() - h : 0;
   history_.insert(history_.end(), history.begin() + first, history.end());
   for (const RigPose& p : history_) {
@@ -51,7 +49,7 @@ void MotionGenerator::Reset(const std::vector<RigPose>& history) {
   }
   com_history_.clear();
   com_history_.push_back(CenterOfMass(model_->skeleton(), history_.back()));
-  locked_ = {false, false};
+  foot_lock_.Reset();
 }
 
 const RigPose& MotionGenerator::pose() const { return history_.back(); }
@@ -89,37 +87,23 @@ const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_pat
   const int h = layout.history, p = layout.pose_size();
   torch::Tensor history = torch::empty({1, h, p});
   float* hp = history.data_ptr<float>();
-  for (int k = 0; k < h; ++k) EncodePose(layout, history_[history_.size() - h + k], body, hp + k * p);
+  for (int k = 0; k < h; ++k)
+    EncodePose(layout, history_[history_.size() - h + k], body, hp + k * p);
   torch::Tensor com = torch::empty({1, layout.com_size()});
   EncodeCom(layout, path, 0, body, com.data_ptr<float>());
   const torch::Tensor out = impl.Predict(history, com).contiguous();
   const float* o = out.data_ptr<float>();
   RigPose pose = DecodePose(layout, o, body);
   if (layout.has_contacts()) contacts_ = {o[p], o[p + 1]};
+  if (options_.com_correction > 0) {
+    // The network cannot know the exact proportions behind the COM it is
+    // given; the root takes up the difference.
+    const Eigen::Vector3d gap = path.front() - CenterOfMass(model_->skeleton(), pose);
+    if (gap.allFinite()) pose.root_position += options_.com_correction * gap;
+  }
 
   if (options_.foot_locking && layout.has_contacts()) {
-    const RigGlobalPose g = ForwardKinematics(model_->skeleton(), pose);
-    for (int side = 0; side < 2; ++side) {
-      const int upleg = side == 0 ? kLeftUpLeg : kRightUpLeg;
-      const int foot = upleg + 2;
-      if (!locked_[side] && contacts_[side] > kContactOn) {
-        locked_[side] = true;
-        lock_position_[side] = g.joint_positions[foot];
-      } else if (locked_[side] && contacts_[side] < kContactOff) {
-        locked_[side] = false;
-      }
-      if (locked_[side]) {
-        const double reach = model_->skeleton().BoneLength(upleg) + model_->skeleton().BoneLength(upleg + 1);
-        if ((lock_position_[side] - g.joint_positions[upleg]).norm() > reach * 1.02) {
-          locked_[side] = false;  // the body moved on: let the foot go
-          continue;
-        }
-        // Keep the predicted height so the heel can still lift a little.
-        Eigen::Vector3d target = lock_position_[side];
-        target.z() = std::min(target.z(), g.joint_positions[foot].z());
-        SolveLegIk(model_->skeleton(), upleg, target, &pose);
-      }
-    }
+    foot_lock_.Apply(model_->skeleton(), contacts_, &pose);
   }
 
   if (!IsFinite(pose)) {
@@ -136,7 +120,8 @@ const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_pat
 
 std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
                                     const std::vector<Eigen::Vector3d>& com_path,
-                                    const std::vector<RigPose>& seed, const GeneratorOptions& options,
+                                    const std::vector<RigPose>& seed,
+                                    const GeneratorOptions& options,
                                     const std::function<bool(int, int)>& progress,
                                     GeneratorStats* out_stats) {
   if (com_path.empty()) throw std::invalid_argument("the COM path is empty");

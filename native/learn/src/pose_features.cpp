@@ -43,7 +43,8 @@ FeatureLayout FeatureLayout::For(Preset preset, int history) {
   FeatureLayout layout;
   layout.preset = preset;
   layout.history = history;
-  layout.com_offsets = preset == Preset::kPaper ? std::vector<int>{0} : std::vector<int>{0, 5, 10, 20};
+  layout.com_offsets =
+      preset == Preset::kPaper ? std::vector<int>{0} : std::vector<int>{0, 5, 10, 20};
   return layout;
 }
 
@@ -85,7 +86,8 @@ Eigen::Quaterniond FromAxisAngle(const float* v) {
 
 }  // namespace
 
-void EncodePose(const FeatureLayout& layout, const RigPose& pose, const BodyFrame& frame, float* out) {
+void EncodePose(const FeatureLayout& layout, const RigPose& pose, const BodyFrame& frame,
+                float* out) {
   const Eigen::Matrix3d to_body = frame.rotation().transpose();
   const Eigen::Vector3d root = frame.ToBody(pose.root_position);
   const Eigen::Quaterniond hips(to_body * pose.local_rotations[kHips].toRotationMatrix());

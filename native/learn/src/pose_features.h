@@ -22,8 +22,8 @@
 namespace poise {
 
 struct BodyFrame {
-  Eigen::Vector3d origin{0, 0, 0};  // on the floor
-  double yaw = 0;                   // rotation about Z of the rest forward (-Y)
+  Eigen::Vector3d origin{0, 0, 0};   // on the floor
+  double yaw = 0;                    // rotation about Z of the rest forward (-Y)
   Eigen::Matrix3d rotation() const;  // Rz(yaw): body -> world
   Eigen::Vector3d ToBody(const Eigen::Vector3d& world_point) const;
   Eigen::Vector3d ToWorld(const Eigen::Vector3d& body_point) const;
@@ -51,7 +51,8 @@ struct FeatureLayout {
 };
 
 // Writes the pose features of `pose` in `frame` to out[0 .. pose_size()).
-void EncodePose(const FeatureLayout& layout, const RigPose& pose, const BodyFrame& frame, float* out);
+void EncodePose(const FeatureLayout& layout, const RigPose& pose, const BodyFrame& frame,
+                float* out);
 // Inverse of EncodePose (rotations re-orthonormalised).
 RigPose DecodePose(const FeatureLayout& layout, const float* features, const BodyFrame& frame);
 

@@ -17,9 +17,12 @@ PoseNetworkImpl::PoseNetworkImpl(const PoseNetworkOptions& options) : options_(o
                                 std::to_string(options.kernel));
   }
   using torch::nn::Conv1dOptions;
-  conv0_ = register_module("conv0", torch::nn::Conv1d(Conv1dOptions(options.pose_size, options.channels[0], options.kernel)));
-  conv1_ = register_module("conv1", torch::nn::Conv1d(Conv1dOptions(options.channels[0], options.channels[1], options.kernel)));
-  conv2_ = register_module("conv2", torch::nn::Conv1d(Conv1dOptions(options.channels[1], options.channels[2], options.kernel)));
+  conv0_ = register_module("conv0", torch::nn::Conv1d(Conv1dOptions(
+                                        options.pose_size, options.channels[0], options.kernel)));
+  conv1_ = register_module("conv1", torch::nn::Conv1d(Conv1dOptions(
+                                        options.channels[0], options.channels[1], options.kernel)));
+  conv2_ = register_module("conv2", torch::nn::Conv1d(Conv1dOptions(
+                                        options.channels[1], options.channels[2], options.kernel)));
   const int features = options.channels[2] * options.TrunkLength() + options.com_size;
   fc0_ = register_module("fc0", torch::nn::Linear(features, options.hidden));
   fc1_ = register_module("fc1", torch::nn::Linear(options.hidden, options.output_size));

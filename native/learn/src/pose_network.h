@@ -13,11 +13,11 @@
 namespace poise {
 
 struct PoseNetworkOptions {
-  int pose_size = 48;     // features per history frame (input channels)
-  int history = 90;       // frames of history
-  int com_size = 3;       // COM inputs
+  int pose_size = 48;  // features per history frame (input channels)
+  int history = 90;    // frames of history
+  int com_size = 3;    // COM inputs
   int output_size = 48;
-  int hidden = 256;       // width of the first FC layer (not given in the paper)
+  int hidden = 256;  // width of the first FC layer (not given in the paper)
   int kernel = 10;
   std::array<int, 3> channels{32, 64, 128};
   bool fc_relu = false;

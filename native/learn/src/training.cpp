@@ -1,12 +1,13 @@
 #include "poise/training.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
 #include <random>
-#include <unistd.h>
 
 #include "dataset.h"
 #include "model_impl.h"
@@ -120,7 +121,8 @@ RigPose StandingPose(const std::vector<DataClip>& clips, double* out_height) {
       const BodyFrame frame = BodyFrameOf(p);
       const Eigen::Quaterniond yaw(Eigen::AngleAxisd(frame.yaw, Eigen::Vector3d::UnitZ()));
       for (int j = 0; j < kRigJointCount; ++j) {
-        Eigen::Quaterniond q = j == kHips ? yaw.conjugate() * p.local_rotations[j] : p.local_rotations[j];
+        Eigen::Quaterniond q =
+            j == kHips ? yaw.conjugate() * p.local_rotations[j] : p.local_rotations[j];
         if (q.w() < 0) q.coeffs() *= -1;
         sums[j] += Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
       }
@@ -156,12 +158,13 @@ RigSkeleton MeanSkeleton(const std::vector<DataClip>& clips) {
 
 std::string FormatSeconds(double s) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  std::snprintf(buffer, sizeof buffer, "%d:%02d", static_cast<int>(s) / 60,
+                static_cast<int>(s) % 60);
   return buffer;
 }
 
-double Evaluate(ModelImpl& impl, const std::vector<DataClip>& clips, const std::vector<SampleRef>& samples,
-                int batch_size) {
+double Evaluate(ModelImpl& impl, const std::vector<DataClip>& clips,
+                const std::vector<SampleRef>& samples, int batch_size) {
   torch::NoGradGuard no_grad;
   impl.network->eval();
   double sum = 0;
@@ -208,7 +211,8 @@ TrainingResult Train(const TrainingOptions& options) {
   if (validation_samples.size() > 20000) {
     std::vector<SampleRef> every;
     const size_t step = validation_samples.size() / 20000 + 1;
-    for (size_t i = 0; i < validation_samples.size(); i += step) every.push_back(validation_samples[i]);
+    for (size_t i = 0; i < validation_samples.size(); i += step)
+      every.push_back(validation_samples[i]);
     validation_samples = every;
   }
   ComputeNormalisation(layout, data.train, train_samples, &impl->norm);
@@ -218,8 +222,8 @@ TrainingResult Train(const TrainingOptions& options) {
 
   std::unique_ptr<torch::optim::Optimizer> optimizer;
   if (recipe.adam) {
-    optimizer = std::make_unique<torch::optim::Adam>(impl->network->parameters(),
-                                                     torch::optim::AdamOptions(recipe.learning_rate));
+    optimizer = std::make_unique<torch::optim::Adam>(
+        impl->network->parameters(), torch::optim::AdamOptions(recipe.learning_rate));
   } else {
     optimizer = std::make_unique<torch::optim::SGD>(
         impl->network->parameters(), torch::optim::SGDOptions(recipe.learning_rate).momentum(0.9));
@@ -240,7 +244,19 @@ TrainingResult Train(const TrainingOptions& options) {
   }
 
   TrainingResult result;
-  for (const DataClip& c : data.validation) result.validation_clips.push_back(c.path);
+  // Held-out clips are recorded relative to the folder they were found in, so
+  // the record means the same on any machine.
+  for (const DataClip& c : data.validation) {
+    std::string name = c.path;
+    for (const std::string& folder : options.folders) {
+      const auto rel = std::filesystem::relative(c.path, folder);
+      if (!rel.empty() && rel.native().rfind("..", 0) != 0) {
+        name = rel.string();
+        break;
+      }
+    }
+    result.validation_clips.push_back(name);
+  }
   const long per_epoch = options.samples_per_epoch > 0
                              ? std::min<long>(options.samples_per_epoch, train_samples.size())
                              : static_cast<long>(train_samples.size());
@@ -250,8 +266,9 @@ TrainingResult Train(const TrainingOptions& options) {
     std::mt19937 rng(options.seed * 1000003u + epoch);
     std::shuffle(train_samples.begin(), train_samples.end(), rng);
     // Step decay: the last quarter of the epochs at a tenth of the rate.
-    const double rate = epoch >= recipe.epochs * 3 / 4 && recipe.epochs > 1 ? recipe.learning_rate * 0.1
-                                                                            : recipe.learning_rate;
+    const double rate = epoch >= recipe.epochs * 3 / 4 && recipe.epochs > 1
+                            ? recipe.learning_rate * 0.1
+                            : recipe.learning_rate;
     for (auto& group : optimizer->param_groups()) {
       if (recipe.adam) {
         static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
@@ -297,9 +314,13 @@ TrainingResult Train(const TrainingOptions& options) {
         {"summary", "trained " + std::to_string(epoch + 1) + " epochs on " +
                         std::to_string(data.train.size()) + " clips, validation loss " +
                         std::to_string(result.final_validation_loss)},
-        {"epochs", epoch + 1}, {"seed", options.seed}, {"threads", options.threads},
-        {"train_loss", result.final_train_loss}, {"validation_loss", result.final_validation_loss},
-        {"validation_clips", result.validation_clips}, {"standing_height", standing_height}};
+        {"epochs", epoch + 1},
+        {"seed", options.seed},
+        {"threads", options.threads},
+        {"train_loss", result.final_train_loss},
+        {"validation_loss", result.final_validation_loss},
+        {"validation_clips", result.validation_clips},
+        {"standing_height", standing_height}};
     torch::serialize::OutputArchive archive;
     impl->network->save(archive);
     torch::serialize::OutputArchive optimizer_archive;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "poise/model.h"
+#include "poise/motion_generator.h"
 #include "poise/motion_metrics.h"
 
 namespace poise {
@@ -38,14 +39,16 @@ class Method {
   virtual ~Method() = default;
   virtual std::string name() const = 0;
   // truth: the clip on the floor (for its first pose and, when teacher, history).
-  virtual std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
-                                        bool teacher, int* out_non_finite) const = 0;
+  virtual std::vector<RigPose> Generate(const RigClip& truth,
+                                        const std::vector<Eigen::Vector3d>& com, bool teacher,
+                                        int* out_non_finite) const = 0;
   virtual RigSkeleton skeleton(const RigClip& truth) const = 0;
   // Frames whose prediction lies far outside the training data (0 if unknown).
   virtual int OutOfDistribution(const std::vector<RigPose>& poses) const { return 0; }
 };
 
-std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name);
+std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name,
+                                        GeneratorOptions options = {});
 // Builds the baseline's table from the clips (every second frame).
 std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string>& training_files);
 

@@ -50,11 +50,11 @@ class Model {
   void Save(const std::string& path) const;
 
   const std::string& preset() const;
-  int history() const;           // H, frames of history the network reads
-  const RigSkeleton& skeleton() const;  // the rig it animates, metres
-  const RigPose& standing_pose() const; // at the origin, facing -Y
-  std::string Describe() const;         // one paragraph for `poise` output
-  // Clips held out from training (as the paths given to `poise train`).
+  int history() const;                   // H, frames of history the network reads
+  const RigSkeleton& skeleton() const;   // the rig it animates, metres
+  const RigPose& standing_pose() const;  // at the origin, facing -Y
+  std::string Describe() const;          // one paragraph for `poise` output
+  // Clips held out from training, relative to the training folder.
   std::vector<std::string> validation_clips() const;
 
   ModelImpl& impl() const { return *impl_; }

@@ -19,6 +19,7 @@
 #include <memory>
 #include <vector>
 
+#include "poise/foot_lock.h"
 #include "poise/model.h"
 #include "poise/rig.h"
 
@@ -30,6 +31,10 @@ struct GeneratorOptions {
   // Pin a foot where it lands while the model says it is in contact, with a
   // two-bone leg IK (only models that predict contacts).
   bool foot_locking = true;
+  // Fraction of the gap between the generated pose's COM and the requested
+  // COM closed by moving the root (1: the COM path is a hard constraint, as an
+  // animator expects; 0: the network's raw output). Applied before foot locking.
+  double com_correction = 1.0;
 };
 
 struct GeneratorStats {
@@ -69,9 +74,7 @@ class MotionGenerator {
   std::vector<Eigen::Vector3d> com_history_;
   GeneratorStats stats_;
   Eigen::Vector2d contacts_{0, 0};
-  // Foot locking state.
-  std::array<bool, 2> locked_{false, false};
-  std::array<Eigen::Vector3d, 2> lock_position_;
+  FootLock foot_lock_;
 };
 
 // Generates one pose per COM sample. `seed` (may be empty) is the starting

@@ -13,7 +13,7 @@ struct TrainingOptions {
   std::vector<std::string> folders;  // BVH folders (any supported skeleton)
   std::string output;                // model file; OUTPUT.ckpt holds the resumable state
   std::string preset = "poise";
-  int epochs = 0;                    // 0: the preset's default
+  int epochs = 0;  // 0: the preset's default
   int threads = 2;
   unsigned seed = 1;
   int history = 90;
@@ -21,7 +21,7 @@ struct TrainingOptions {
   // Upper bound on samples drawn per epoch (0: all); keeps an epoch short.
   long samples_per_epoch = 0;
   bool resume = false;
-  bool quiet = false;                // no progress bar
+  bool quiet = false;  // no progress bar
 };
 
 struct TrainingResult {

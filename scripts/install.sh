@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs what Poise needs (Debian packages only), builds everything and runs
+# the main job: a headless Blender demo that bakes a walking, stopping,
+# crouching character from a keyframed COM path with the shipped model and
+# writes build/demo.blend and build/preview.png.
+#
+#   scripts/install.sh            (root or sudo; about 5-10 minutes on 2 cores)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+packages=(
+  cmake ninja-build g++ clang libclang-rt-14-dev clang-format
+  libtorch-dev pybind11-dev libeigen3-dev python3-dev python3-numpy
+  libgtest-dev nlohmann-json3-dev libcli11-dev blender python3-pycodestyle
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo=""
+  [[ "$(id -u)" -eq 0 ]] || sudo="sudo"
+  echo "installing: ${missing[*]}"
+  $sudo apt-get update -qq
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
+fi
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j2
+
+# The main job.
+scripts/demo.sh --blend build/demo.blend --preview build/preview.png
+echo "main job done: build/demo.blend, build/preview.png; the CLI is build/bin/poise"
