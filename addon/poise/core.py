@@ -154,7 +154,7 @@ def _seed_from_action(armature, rest, scene, start, history):
 
 
 def bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,
-         frame_end=None, foot_locking=True, report=print_report):
+         frame_end=None, foot_locking=False, report=print_report):
     """Bakes the COM empty's path into a new action on the armature.
 
     armature: the rig (default: from the active armature or COM empty).

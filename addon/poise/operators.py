@@ -57,7 +57,9 @@ class POISE_OT_bake(bpy.types.Operator):
     use_scene_range: BoolProperty(name="Scene range", default=True)
     frame_start: IntProperty(name="Start", default=1, min=0)
     frame_end: IntProperty(name="End", default=250, min=0)
-    foot_locking: BoolProperty(name="Foot locking", default=True)
+    foot_locking: BoolProperty(
+        name="Foot locking (experimental)", default=False,
+        description="Pin planted feet with leg IK; measured to add jitter so far")
 
     @classmethod
     def poll(cls, context):

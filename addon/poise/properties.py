@@ -50,8 +50,9 @@ class PoiseSceneSettings(bpy.types.PropertyGroup):
                                   description="Bake the scene's frame range")
     frame_start: IntProperty(name="Start", default=1, min=0)
     frame_end: IntProperty(name="End", default=250, min=0)
-    foot_locking: BoolProperty(name="Foot locking", default=True,
-                               description="Pin planted feet (models that predict contacts)")
+    foot_locking: BoolProperty(name="Foot locking (experimental)", default=False,
+                               description="Pin planted feet with leg IK (models that predict "
+                               "contacts); measured to add jitter so far, see docs/results.md")
 
 
 _CLASSES = (PoiseObjectSettings, PoiseSceneSettings)

@@ -67,7 +67,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_flag("--held-out-only", a->held_out_only, "evaluate only the model's validation clips");
   app->add_option("--json", a->json, "write every per-clip score as JSON");
   app->add_flag("--ablations", a->ablations,
-                "also run the model without foot locking and without the COM constraint");
+                "also run the model with foot locking and without the COM constraint");
   commands->push_back(
       {app, [a] {
          std::shared_ptr<const Model> model =

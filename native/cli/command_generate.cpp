@@ -15,7 +15,7 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
       root.add_subcommand("generate", "Generate a rig clip (BVH) from a COM path (CSV)");
   struct Args {
     std::string com, output, model, seed, teacher, units = "cm";
-    bool no_foot_locking = false;
+    bool foot_locking = false;
   };
   auto a = std::make_shared<Args>();
   app->add_option("--com", a->com, "COM path: frame,x,y,z (30 fps, metres, Z up)")
@@ -30,13 +30,14 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::ExistingFile);
   app->add_option("--units", a->units, "length unit of the written file: cm (default) or m")
       ->check(CLI::IsMember({"cm", "m"}));
-  app->add_flag("--no-foot-locking", a->no_foot_locking, "do not pin planted feet");
+  app->add_flag("--foot-locking", a->foot_locking,
+                "pin planted feet with leg IK (experimental: see docs/results.md)");
   commands->push_back({app, [a] {
                          const std::shared_ptr<const Model> model =
                              Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
                          const std::vector<Eigen::Vector3d> com = ReadComCsv(a->com);
                          GeneratorOptions options;
-                         options.foot_locking = !a->no_foot_locking;
+                         options.foot_locking = a->foot_locking;
                          RigClip out;
                          out.skeleton = model->skeleton();
                          GeneratorStats stats;

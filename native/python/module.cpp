@@ -404,7 +404,7 @@ PYBIND11_MODULE(_poise, m) {
 
   m.def("generate", &Generate, py::arg("model"), py::arg("com"), py::arg("seed_root") = py::none(),
         py::arg("seed_rotations") = py::none(), py::arg("progress") = py::none(),
-        py::arg("foot_locking") = true,
+        py::arg("foot_locking") = false,
         "Generates one pose per COM sample (30 fps).\n\n"
         "com: (N, 3). seed_root (M, 3) and seed_rotations (M, 15, 4): the starting history\n"
         "(default: standing under com[0]). progress(done, total) -> False cancels\n"

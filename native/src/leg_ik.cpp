@@ -25,8 +25,13 @@ void SolveLegIk(const RigSkeleton& skeleton, int upleg, const Eigen::Vector3d& t
   const double hip1 = std::acos(std::clamp((l2 * l2 - l1 * l1 - d * d) / (-2 * l1 * d), -1.0, 1.0));
   const double knee1 =
       std::acos(std::clamp((d * d - l1 * l1 - l2 * l2) / (-2 * l1 * l2), -1.0, 1.0));
+  // The knee hinge. A knee bent forward of the hip-ankle line gives the axis
+  // -X of the thigh's frame (the rig's legs point down -Z, forward is -Y);
+  // near a straight leg the plane of the three joints is noise, so the
+  // thigh's axis is used, and the knee never bends backwards.
+  const Eigen::Vector3d hinge = -(g.rotations[upleg] * Eigen::Vector3d::UnitX());
   Eigen::Vector3d axis = (c - a).cross(b - a);
-  if (axis.norm() < 1e-9) axis = g.rotations[kHips] * Eigen::Vector3d::UnitX();  // straight leg
+  if (axis.norm() < 0.05 * l1 * l2 || axis.dot(hinge) <= 0) axis = hinge;
   axis.normalize();
   const Eigen::Quaterniond r0(Eigen::AngleAxisd(hip1 - hip0, axis));
   const Eigen::Quaterniond r1(Eigen::AngleAxisd(knee1 - knee0, axis));

@@ -1,5 +1,6 @@
 // Two-bone leg IK on the rig: moves a foot's ankle to a target by rotating
-// UpLeg and Leg in the knee's current plane, keeping the foot's world
+// UpLeg and Leg about the knee hinge (the plane of hip, knee and ankle; the
+// thigh's own axis when the leg is nearly straight), keeping the foot's world
 // rotation. Used by foot locking; the COM moves a little with the legs.
 #pragma once
 

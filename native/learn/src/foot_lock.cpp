@@ -1,9 +1,17 @@
 #include "poise/foot_lock.h"
 
+#include <algorithm>
+
 #include "poise/kinematics.h"
 #include "poise/leg_ik.h"
 
 namespace poise {
+namespace {
+
+constexpr double kPlantHeight = 0.05;  // m: lowest foot point must be this close to the floor
+constexpr double kLiftHeight = 0.10;   // m: a predicted foot this high is lifting off
+
+}  // namespace
 
 void FootLock::Apply(const RigSkeleton& skeleton, const Eigen::Vector2d& contacts, RigPose* pose) {
   for (int side = 0; side < 2; ++side) {
@@ -13,12 +21,15 @@ void FootLock::Apply(const RigSkeleton& skeleton, const Eigen::Vector2d& contact
     Foot& f = feet_[side];
     const double reach = skeleton.BoneLength(upleg) + skeleton.BoneLength(leg);
     const bool overstretched = f.locked && (f.ankle - g.joint_positions[upleg]).norm() > reach;
-    if (!f.locked && contacts[side] > on_) {
+    // The model's contact output alone is not trusted: a foot also has to be
+    // near the floor (its lowest point within kPlantHeight) to be planted.
+    const double lowest = std::min(g.joint_positions[foot].z(), g.tail_positions[foot].z());
+    if (!f.locked && contacts[side] > on_ && lowest < kPlantHeight) {
       f.locked = true;
       f.ankle = g.joint_positions[foot];
       f.rotation = g.rotations[foot];
       f.release_left = 0;
-    } else if (f.locked && (contacts[side] < off_ || overstretched)) {
+    } else if (f.locked && (contacts[side] < off_ || overstretched || lowest > kLiftHeight)) {
       // Fade the correction out rather than snapping back to the prediction.
       f.locked = false;
       f.release_left = release_frames_;

@@ -1,5 +1,6 @@
 #include "poise/motion_generator.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "model_impl.h"
@@ -14,7 +15,6 @@ bool IsFinite(const RigPose& pose) {
   for (const auto& q : pose.local_rotations) ok = ok && q.coeffs().allFinite();
   return ok;
 }
-
 
 }  // namespace
 
@@ -100,6 +100,14 @@ const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_pat
     // given; the root takes up the difference.
     const Eigen::Vector3d gap = path.front() - CenterOfMass(model_->skeleton(), pose);
     if (gap.allFinite()) pose.root_position += options_.com_correction * gap;
+    // ... but never through the floor: a COM lower than the predicted pose can
+    // reach stays a COM error rather than feet below z = 0.
+    const RigGlobalPose g = ForwardKinematics(model_->skeleton(), pose);
+    double lowest = 0;
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      lowest = std::min({lowest, g.joint_positions[foot].z(), g.tail_positions[foot].z()});
+    }
+    pose.root_position.z() -= lowest;
   }
 
   if (options_.foot_locking && layout.has_contacts()) {

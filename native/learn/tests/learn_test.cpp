@@ -56,7 +56,7 @@ TEST(DataSetWindow, HistoryIsThePreviousPosesInThePreviousRootsFrame) {
   const double com_dx = c.com[t].x() - 2.4;
   EXPECT_NEAR(com[0], com_dx, 1e-6);
   EXPECT_NEAR(com[3], com_dx + 0.5, 1e-6);
-  EXPECT_NEAR(com[9], std::min(c.com[39].x(), c.com[t + 20].x()) - 2.4, 1e-6);
+  EXPECT_NEAR(com[9], c.com[std::min(t + 20, 39)].x() - 2.4, 1e-6) << "clamped to the last frame";
 }
 
 TEST(DataSetWindow, StartOfClipIsPaddedWithTheFirstPose) {

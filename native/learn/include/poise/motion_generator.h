@@ -28,12 +28,16 @@ namespace poise {
 struct GeneratorOptions {
   // Largest COM speed accepted, m/s; faster jumps are clamped (direction kept).
   double max_com_speed = 8.0;
-  // Pin a foot where it lands while the model says it is in contact, with a
-  // two-bone leg IK (only models that predict contacts).
-  bool foot_locking = true;
+  // Pin a foot where it lands while the model says it is in contact and it is
+  // near the floor, with a two-bone leg IK (only models that predict
+  // contacts). Off by default: measured on held-out clips it does not reduce
+  // foot skating yet and adds jerk (docs/results.md).
+  bool foot_locking = false;
   // Fraction of the gap between the generated pose's COM and the requested
   // COM closed by moving the root (1: the COM path is a hard constraint, as an
-  // animator expects; 0: the network's raw output). Applied before foot locking.
+  // animator expects; 0: the network's raw output). Applied before foot
+  // locking. The root is never pushed so low that a foot goes below the floor
+  // (z = 0): a COM lower than the predicted pose can reach stays a COM error.
   double com_correction = 1.0;
 };
 
