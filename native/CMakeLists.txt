@@ -10,6 +10,7 @@ add_library(poise_core STATIC
   src/joint_name.cpp
   src/source_skeleton.cpp
   src/units.cpp
+  src/bvh_files.cpp
   src/retarget.cpp
   src/resample.cpp
   src/rig_bvh.cpp
@@ -43,6 +44,8 @@ if(POISE_WITH_TORCH)
   target_compile_definitions(poise PRIVATE POISE_WITH_TORCH
     POISE_SOURCE_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
   target_link_libraries(poise PRIVATE poise_learn)
+  # `cmake --install build` puts the CLI on the PATH with the model beside it.
+  install(FILES ${PROJECT_SOURCE_DIR}/models/poise_default.pmdl DESTINATION share/poise)
 endif()
 install(TARGETS poise RUNTIME DESTINATION bin)
 

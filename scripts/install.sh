@@ -28,6 +28,7 @@ fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j2
+cmake --build build --target addon_zip   # build/poise_addon.zip: module + default model
 
 # The main job.
 scripts/demo.sh --blend build/demo.blend --preview build/preview.png

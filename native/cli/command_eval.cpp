@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "default_model.h"
+#include "poise/bvh_files.h"
 #include "poise/evaluation.h"
 
 namespace poise::cli {
@@ -26,21 +27,6 @@ bool IsHeldOut(const std::vector<std::string>& held_out, const std::string& file
     }
   }
   return false;
-}
-
-std::vector<std::string> ListBvh(const std::vector<std::string>& roots) {
-  std::vector<std::string> files;
-  for (const std::string& root : roots) {
-    if (std::filesystem::is_regular_file(root)) {
-      files.push_back(root);
-      continue;
-    }
-    for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
-      if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path().string());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 }  // namespace
@@ -76,10 +62,10 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
          std::vector<std::unique_ptr<Method>> methods;
          methods.push_back(MakeModelMethod(model, model->preset() == "paper" ? "paper" : "poise"));
          if (a->ablations) {
-           GeneratorOptions no_lock;
-           no_lock.foot_locking = false;
-           methods.push_back(MakeModelMethod(model, methods[0]->name() + " no-foot-lock", no_lock));
-           GeneratorOptions raw = no_lock;
+           GeneratorOptions lock;
+           lock.foot_locking = true;
+           methods.push_back(MakeModelMethod(model, methods[0]->name() + " +foot-lock", lock));
+           GeneratorOptions raw;
            raw.com_correction = 0;
            methods.push_back(MakeModelMethod(model, methods[0]->name() + " raw network", raw));
          }
@@ -95,7 +81,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
          }
          if (!a->baseline_data.empty()) {
            std::vector<std::string> training;
-           for (const std::string& f : ListBvh(a->baseline_data)) {
+           for (const std::string& f : FindBvhFiles(a->baseline_data)) {
              if (!IsHeldOut(held_out, f)) training.push_back(f);
            }
            std::cerr << "nearest-neighbour baseline over " << training.size()
@@ -103,7 +89,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            methods.push_back(MakeNearestNeighbourMethod(training));
          }
          std::vector<std::string> files;
-         for (const std::string& f : ListBvh(a->inputs)) {
+         for (const std::string& f : FindBvhFiles(a->inputs)) {
            if (!a->held_out_only || IsHeldOut(held_out, f)) files.push_back(f);
          }
          if (files.empty())

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "commands.h"
+#include "poise/bvh_files.h"
 
 namespace poise::cli {
 namespace {
@@ -21,23 +22,6 @@ struct FamilyStats {
   double max_error = 0;
   std::string worst_clip;
 };
-
-std::vector<std::string> FindBvhFiles(const std::vector<std::string>& roots) {
-  std::vector<std::string> files;
-  for (const std::string& root : roots) {
-    if (std::filesystem::is_regular_file(root)) {
-      files.push_back(root);
-      continue;
-    }
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-      std::string ext = entry.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-      if (entry.is_regular_file() && ext == ".bvh") files.push_back(entry.path().string());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 }  // namespace
 

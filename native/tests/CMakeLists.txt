@@ -25,3 +25,6 @@ poise_core_test(motion_metrics_test motion_metrics_test.cpp)
 poise_core_test(leg_ik_test leg_ik_test.cpp)
 poise_core_test(fixtures_test fixtures_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
+
+add_test(NAME cli_exit_codes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:poise> ${POISE_FIXTURES_DIR})

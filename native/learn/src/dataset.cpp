@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 
+#include "poise/bvh_files.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "poise/kinematics.h"
@@ -28,26 +29,6 @@ long DataSet::validation_frames() const {
   long n = 0;
   for (const auto& c : validation) n += c.clip.frame_count();
   return n;
-}
-
-std::vector<std::string> FindClipFiles(const std::vector<std::string>& folders) {
-  std::vector<std::string> files;
-  for (const std::string& folder : folders) {
-    if (std::filesystem::is_regular_file(folder)) {
-      files.push_back(folder);
-      continue;
-    }
-    if (!std::filesystem::is_directory(folder)) {
-      throw std::runtime_error(folder + ": no such file or folder");
-    }
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
-      std::string ext = entry.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-      if (entry.is_regular_file() && ext == ".bvh") files.push_back(entry.path().string());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 std::string CategoryOf(const std::string& path) {
@@ -125,7 +106,7 @@ DataClip LoadDataClip(const std::string& path, const FeatureLayout& layout) {
 
 DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptions& options,
                      const std::function<void(const std::string&)>& log) {
-  const std::vector<std::string> files = FindClipFiles(folders);
+  const std::vector<std::string> files = FindBvhFiles(folders);
   if (files.empty()) throw std::runtime_error("no .bvh files found in the given folders");
   // Split by clip, per category, reproducibly.
   std::map<std::string, std::vector<std::string>> by_category;

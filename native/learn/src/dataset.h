@@ -45,8 +45,6 @@ struct DataSet {
   long validation_frames() const;
 };
 
-// Clip files (.bvh, recursively) under each folder, sorted.
-std::vector<std::string> FindClipFiles(const std::vector<std::string>& folders);
 // Categories from a manifest.csv beside or above the files ("file,category,...").
 std::string CategoryOf(const std::string& path);
 

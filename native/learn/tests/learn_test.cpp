@@ -255,5 +255,25 @@ TEST(Training, TinyModelLearnsTheFixturesInSeconds) {
   EXPECT_EQ(r.model->history(), 72);
 }
 
+TEST(Training, IsDeterministicForASeedAndThreadCount) {
+  TrainingOptions options;
+  options.folders = {std::string(POISE_FIXTURES_DIR) + "/mocap"};
+  options.preset = "poise";
+  options.history = 72;
+  options.epochs = 2;
+  options.batch_size = 64;
+  options.threads = 1;
+  options.quiet = true;
+  options.output = TempPath("det_a.pmdl").string();
+  const TrainingResult a = Train(options);
+  options.output = TempPath("det_b.pmdl").string();
+  const TrainingResult b = Train(options);
+  EXPECT_EQ(a.final_train_loss, b.final_train_loss);
+  EXPECT_EQ(a.final_validation_loss, b.final_validation_loss);
+  options.seed = 2;
+  options.output = TempPath("det_c.pmdl").string();
+  EXPECT_NE(Train(options).final_train_loss, a.final_train_loss) << "the seed must matter";
+}
+
 }  // namespace
 }  // namespace poise

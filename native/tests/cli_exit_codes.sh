@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The `poise` command line's contract: --help on every command exits 0, usage
+# errors exit 2, failures exit 1 with a one-line reason naming the file.
+#   cli_exit_codes.sh POISE_BINARY FIXTURES_DIR
+set -u
+poise="$1"
+fixtures="$2"
+scratch="$(mktemp -d)"
+trap 'rm -rf "$scratch"' EXIT
+failures=0
+
+expect() {  # expect CODE DESCRIPTION -- COMMAND...
+  local want="$1" what="$2"
+  shift 3
+  "$@" >"$scratch/out" 2>"$scratch/err"
+  local got=$?
+  if [[ "$got" -ne "$want" ]]; then
+    echo "FAIL: $what: exit $got, expected $want"
+    sed 's/^/  /' "$scratch/err" | head -5
+    failures=$((failures + 1))
+  else
+    echo "ok: $what (exit $got)"
+  fi
+}
+
+for command in inspect retarget com fidelity train generate eval; do
+  expect 0 "$command --help" -- "$poise" "$command" --help
+done
+expect 2 "no command" -- "$poise"
+expect 2 "unknown command" -- "$poise" dance
+expect 2 "retarget without -o" -- "$poise" retarget "$fixtures/mocap/69_01_1_60f.bvh"
+expect 2 "missing input file" -- "$poise" inspect "$scratch/none.bvh"
+expect 2 "bad --units" -- "$poise" retarget "$fixtures/mocap/69_01_1_60f.bvh" -o "$scratch/o.bvh" --units ft
+
+printf 'HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n' > "$scratch/bad.bvh"
+expect 1 "malformed BVH" -- "$poise" inspect "$scratch/bad.bvh"
+grep -q "bad.bvh:4" "$scratch/err" || { echo "FAIL: the reason does not name bad.bvh:4"; cat "$scratch/err"; failures=$((failures + 1)); }
+[[ $(wc -l < "$scratch/err") -eq 1 ]] || { echo "FAIL: the reason is not one line"; failures=$((failures + 1)); }
+
+printf 'frame,x,y,z\n0,0,0,0.9\n1,0,nan,0.9\n' > "$scratch/nan.csv"
+expect 1 "NaN in a COM file" -- "$poise" generate --com "$scratch/nan.csv" -o "$scratch/g.bvh"
+grep -q "nan.csv:3" "$scratch/err" || { echo "FAIL: the reason does not name nan.csv:3"; cat "$scratch/err"; failures=$((failures + 1)); }
+
+printf 'not a model' > "$scratch/model.pmdl"
+printf 'frame,x,y,z\n0,0,0,0.9\n' > "$scratch/one.csv"
+expect 1 "not a model file" -- "$poise" generate --com "$scratch/one.csv" -o "$scratch/g.bvh" --model "$scratch/model.pmdl"
+
+expect 0 "retarget a fixture" -- "$poise" retarget "$fixtures/mocap/69_01_1_60f.bvh" -o "$scratch/rig.bvh"
+expect 0 "com of the rig clip" -- "$poise" com "$scratch/rig.bvh" -o "$scratch/com.csv"
+[[ $(head -1 "$scratch/com.csv") == "frame,x,y,z" ]] || { echo "FAIL: COM header"; failures=$((failures + 1)); }
+
+echo "$failures failure(s)"
+[[ "$failures" -eq 0 ]]
