@@ -100,7 +100,6 @@ class NearestNeighbourBaseline : public Method {
         ComWindow(c.com, t, frame, &keys[k]);
         EncodePose(layout_, c.clip.poses[t], frame, &poses[q]);
       }
-      skeletons_.push_back(c.clip.skeleton);
     }
     const long n = static_cast<long>(keys.size() / kWindowSize);
     keys_ = Eigen::Map<Eigen::MatrixXf>(keys.data(), kWindowSize, n);
@@ -136,7 +135,6 @@ class NearestNeighbourBaseline : public Method {
   FeatureLayout layout_;
   Eigen::MatrixXf keys_, poses_;
   Eigen::VectorXf key_norms_;
-  std::vector<RigSkeleton> skeletons_;
 };
 
 std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name,
