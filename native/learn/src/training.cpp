@@ -307,7 +307,9 @@ TrainingResult Train(const TrainingOptions& options) {
     if (bar) std::fprintf(stderr, "\n");
     log("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(recipe.epochs) +
         ": train loss " + std::to_string(result.final_train_loss) + ", validation loss " +
-        std::to_string(result.final_validation_loss) + ", " + FormatSeconds(elapsed) + " elapsed");
+        std::to_string(result.final_validation_loss) + ", " + FormatSeconds(elapsed) +
+        " elapsed, ~" +
+        FormatSeconds(elapsed / (epoch + 1 - first_epoch) * (recipe.epochs - epoch - 1)) + " left");
 
     // The model after every epoch, and the resumable state.
     impl->training = {
