@@ -68,6 +68,10 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            GeneratorOptions raw;
            raw.com_correction = 0;
            methods.push_back(MakeModelMethod(model, methods[0]->name() + " raw network", raw));
+           GeneratorOptions fed_back;
+           fed_back.constrain_history = true;
+           methods.push_back(
+               MakeModelMethod(model, methods[0]->name() + " constrained history", fed_back));
          }
          if (!a->paper_model.empty()) {
            // The paper's network as published: no foot locking (it has no contacts),

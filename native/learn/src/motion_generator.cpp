@@ -47,12 +47,13 @@ void MotionGenerator::Reset(const std::vector<RigPose>& history) {
   for (const RigPose& p : history_) {
     if (!IsFinite(p)) throw std::invalid_argument("Reset: the history holds a non-finite pose");
   }
+  output_ = history_.back();
   com_history_.clear();
   com_history_.push_back(CenterOfMass(model_->skeleton(), history_.back()));
   foot_lock_.Reset();
 }
 
-const RigPose& MotionGenerator::pose() const { return history_.back(); }
+const RigPose& MotionGenerator::pose() const { return output_; }
 
 const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_path, int frame) {
   if (frame < 0 || frame >= static_cast<int>(com_path.size())) {
@@ -93,37 +94,39 @@ const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_pat
   EncodeCom(layout, path, 0, body, com.data_ptr<float>());
   const torch::Tensor out = impl.Predict(history, com).contiguous();
   const float* o = out.data_ptr<float>();
-  RigPose pose = DecodePose(layout, o, body);
+  RigPose predicted = DecodePose(layout, o, body);
   if (layout.has_contacts()) contacts_ = {o[p], o[p + 1]};
+  RigPose shown = predicted;
   if (options_.com_correction > 0) {
     // The network cannot know the exact proportions behind the COM it is
     // given; the root takes up the difference.
-    const Eigen::Vector3d gap = path.front() - CenterOfMass(model_->skeleton(), pose);
-    if (gap.allFinite()) pose.root_position += options_.com_correction * gap;
+    const Eigen::Vector3d gap = path.front() - CenterOfMass(model_->skeleton(), shown);
+    if (gap.allFinite()) shown.root_position += options_.com_correction * gap;
     // ... but never through the floor: a COM lower than the predicted pose can
     // reach stays a COM error rather than feet below z = 0.
-    const RigGlobalPose g = ForwardKinematics(model_->skeleton(), pose);
+    const RigGlobalPose g = ForwardKinematics(model_->skeleton(), shown);
     double lowest = 0;
     for (int foot : {kLeftFoot, kRightFoot}) {
       lowest = std::min({lowest, g.joint_positions[foot].z(), g.tail_positions[foot].z()});
     }
-    pose.root_position.z() -= lowest;
+    shown.root_position.z() -= lowest;
   }
-
   if (options_.foot_locking && layout.has_contacts()) {
-    foot_lock_.Apply(model_->skeleton(), contacts_, &pose);
+    foot_lock_.Apply(model_->skeleton(), contacts_, &shown);
   }
 
-  if (!IsFinite(pose)) {
+  if (!IsFinite(predicted) || !IsFinite(shown)) {
     ++stats_.non_finite_frames;
-    pose = history_.back();
+    predicted = history_.back();
+    shown = output_;
   }
   history_.erase(history_.begin());
-  history_.push_back(pose);
+  history_.push_back(options_.constrain_history ? shown : predicted);
+  output_ = shown;
   com_history_.push_back(path.front());
   if (com_history_.size() > 4) com_history_.erase(com_history_.begin());
   ++stats_.frames;
-  return history_.back();
+  return output_;
 }
 
 std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,

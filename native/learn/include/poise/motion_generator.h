@@ -33,6 +33,12 @@ struct GeneratorOptions {
   // contacts). Off by default: measured on held-out clips it does not reduce
   // foot skating yet and adds jerk (docs/results.md).
   bool foot_locking = false;
+  // Whether the constrained pose (COM correction, foot locking) or the
+  // network's own prediction goes into the history. Off: the correction is
+  // applied to what is returned only, so the network keeps reading its own
+  // motion and does not drift away from what it knows (measured: pose error
+  // as low as the raw network's, COM error as low as the constrained one's).
+  bool constrain_history = false;
   // Fraction of the gap between the generated pose's COM and the requested
   // COM closed by moving the root (1: the COM path is a hard constraint, as an
   // animator expects; 0: the network's raw output). Applied before foot
@@ -63,7 +69,10 @@ class MotionGenerator {
   // a few future samples, clamped to the end of the path).
   const RigPose& Step(const std::vector<Eigen::Vector3d>& com_path, int frame);
 
+  // The last pose returned by Step() (with the constraints applied).
   const RigPose& pose() const;
+  // What the network reads: its own last H predictions (see
+  // GeneratorOptions::constrain_history), or the poses given to Reset().
   const std::vector<RigPose>& history() const { return history_; }
   const GeneratorStats& stats() const { return stats_; }
   const Model& model() const { return *model_; }
@@ -75,6 +84,7 @@ class MotionGenerator {
   std::shared_ptr<const Model> model_;
   GeneratorOptions options_;
   std::vector<RigPose> history_;
+  RigPose output_;
   std::vector<Eigen::Vector3d> com_history_;
   GeneratorStats stats_;
   Eigen::Vector2d contacts_{0, 0};
