@@ -25,7 +25,7 @@ def extra_args(parser):
     # Bounds reached by the shipped model (docs/results.md): the COM follows
     # the empty exactly while walking and standing; in the 25 cm crouch the
     # model lowers the body only part of the way and the feet may not go
-    # through the floor, so the COM stays up to ~12 cm above the empty there.
+    # through the floor, so the COM stays up to ~10 cm above the empty there.
     parser.add_argument("--com-mean-cm", type=float, default=3.0)
     parser.add_argument("--com-max-cm", type=float, default=15.0)
     parser.add_argument("--foot-high-cm", type=float, default=12.0,
