@@ -244,6 +244,7 @@ TrainingResult Train(const TrainingOptions& options) {
   }
 
   TrainingResult result;
+  result.resumed_from_epoch = first_epoch;
   // Held-out clips are recorded relative to the folder they were found in, so
   // the record means the same on any machine.
   for (const DataClip& c : data.validation) {

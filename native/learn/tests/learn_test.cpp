@@ -275,5 +275,26 @@ TEST(Training, IsDeterministicForASeedAndThreadCount) {
   EXPECT_NE(Train(options).final_train_loss, a.final_train_loss) << "the seed must matter";
 }
 
+TEST(Training, ResumesFromTheCheckpointOfTheLastEpoch) {
+  TrainingOptions options;
+  options.folders = {std::string(POISE_FIXTURES_DIR) + "/mocap"};
+  options.preset = "poise";
+  options.history = 72;
+  options.batch_size = 64;
+  options.threads = 1;
+  options.quiet = true;
+  options.output = TempPath("resume.pmdl").string();
+  fs::remove(options.output + ".ckpt");
+  options.epochs = 1;
+  Train(options);
+  ASSERT_TRUE(fs::exists(options.output + ".ckpt")) << "a checkpoint is written every epoch";
+  options.epochs = 3;
+  options.resume = true;
+  const TrainingResult resumed = Train(options);
+  EXPECT_EQ(resumed.resumed_from_epoch, 1) << "it continues after the checkpoint's epoch";
+  EXPECT_NE(resumed.model->Describe().find("trained 3 epochs"), std::string::npos)
+      << resumed.model->Describe();
+}
+
 }  // namespace
 }  // namespace poise

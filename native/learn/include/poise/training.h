@@ -29,6 +29,7 @@ struct TrainingResult {
   double final_train_loss = 0;
   double final_validation_loss = 0;
   double seconds = 0;
+  int resumed_from_epoch = 0;  // epochs already done in the checkpoint (0: a fresh start)
   std::vector<std::string> validation_clips;
 };
 
