@@ -44,6 +44,14 @@ namespace py = pybind11;
 namespace poise {
 namespace {
 
+// One value per rig joint, in rig order, from a function of the joint index.
+template <typename T, typename F>
+std::vector<T> PerJoint(F value_of) {
+  std::vector<T> out;
+  for (int j = 0; j < kRigJointCount; ++j) out.push_back(value_of(j));
+  return out;
+}
+
 // Arrays accepted from Python: any numeric input is converted to a C-order
 // float64 copy (forcecast), so callers may pass lists or float32 arrays.
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
@@ -343,36 +351,16 @@ PYBIND11_MODULE(_poise, m) {
   });
 
   m.def(
-      "rig_joint_names",
-      [] {
-        std::vector<std::string> names;
-        for (int j = 0; j < kRigJointCount; ++j) names.emplace_back(RigJointName(j));
-        return names;
-      },
+      "rig_joint_names", [] { return PerJoint<std::string>(RigJointName); },
       "The 15 joint names in rig order (also the Blender bone names).");
   m.def(
-      "rig_parents",
-      [] {
-        std::vector<int> parents;
-        for (int j = 0; j < kRigJointCount; ++j) parents.push_back(RigParent(j));
-        return parents;
-      },
+      "rig_parents", [] { return PerJoint<int>(RigParent); },
       "Parent index of each joint, -1 for Hips; parent < joint.");
   m.def(
-      "rig_tail_children",
-      [] {
-        std::vector<int> children;
-        for (int j = 0; j < kRigJointCount; ++j) children.push_back(RigTailChild(j));
-        return children;
-      },
+      "rig_tail_children", [] { return PerJoint<int>(RigTailChild); },
       "The chain child that is each joint's tail, -1 for the end joints.");
   m.def(
-      "rig_masses",
-      [] {
-        std::vector<double> masses;
-        for (int j = 0; j < kRigJointCount; ++j) masses.push_back(RigMass(j));
-        return masses;
-      },
+      "rig_masses", [] { return PerJoint<double>(RigMass); },
       "Mass of each body part (Table 1 of the paper), in rig order.");
   m.def(
       "default_rig",

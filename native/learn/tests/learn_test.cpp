@@ -231,16 +231,22 @@ TEST(Generation, RefusesNonFiniteComAndClampsJumps) {
   }
 }
 
-TEST(Training, TinyModelLearnsTheFixturesInSeconds) {
+// Options for a tiny training run on the committed fixtures (seconds).
+TrainingOptions TinyTraining(const std::string& name, int epochs) {
   TrainingOptions options;
   options.folders = {std::string(POISE_FIXTURES_DIR) + "/mocap"};
-  options.output = TempPath("tiny.pmdl").string();
+  options.output = TempPath(name).string();
   options.preset = "poise";
   options.history = 72;
-  options.epochs = 12;
+  options.epochs = epochs;
   options.batch_size = 64;
   options.threads = 1;
   options.quiet = true;
+  return options;
+}
+
+TEST(Training, TinyModelLearnsTheFixturesInSeconds) {
+  TrainingOptions options = TinyTraining("tiny.pmdl", 12);
   const TrainingResult first = [&] {
     TrainingOptions one = options;
     one.epochs = 1;
@@ -256,15 +262,7 @@ TEST(Training, TinyModelLearnsTheFixturesInSeconds) {
 }
 
 TEST(Training, IsDeterministicForASeedAndThreadCount) {
-  TrainingOptions options;
-  options.folders = {std::string(POISE_FIXTURES_DIR) + "/mocap"};
-  options.preset = "poise";
-  options.history = 72;
-  options.epochs = 2;
-  options.batch_size = 64;
-  options.threads = 1;
-  options.quiet = true;
-  options.output = TempPath("det_a.pmdl").string();
+  TrainingOptions options = TinyTraining("det_a.pmdl", 2);
   const TrainingResult a = Train(options);
   options.output = TempPath("det_b.pmdl").string();
   const TrainingResult b = Train(options);
@@ -276,16 +274,8 @@ TEST(Training, IsDeterministicForASeedAndThreadCount) {
 }
 
 TEST(Training, ResumesFromTheCheckpointOfTheLastEpoch) {
-  TrainingOptions options;
-  options.folders = {std::string(POISE_FIXTURES_DIR) + "/mocap"};
-  options.preset = "poise";
-  options.history = 72;
-  options.batch_size = 64;
-  options.threads = 1;
-  options.quiet = true;
-  options.output = TempPath("resume.pmdl").string();
+  TrainingOptions options = TinyTraining("resume.pmdl", 1);
   fs::remove(options.output + ".ckpt");
-  options.epochs = 1;
   Train(options);
   ASSERT_TRUE(fs::exists(options.output + ".ckpt")) << "a checkpoint is written every epoch";
   options.epochs = 3;
