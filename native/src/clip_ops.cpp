@@ -65,6 +65,29 @@ RigClip WithoutTwist(const RigClip& clip) {
   return out;
 }
 
+double LegLength(const RigSkeleton& s) {
+  return 0.5 * (s.offsets[kLeftLeg].norm() + s.offsets[kLeftFoot].norm() +
+                s.offsets[kRightLeg].norm() + s.offsets[kRightFoot].norm());
+}
+
+RigClip ConformToSkeleton(const RigClip& clip, const RigSkeleton& skeleton) {
+  RigClip out;
+  out.skeleton = skeleton;
+  out.poses = clip.poses;
+  const double from = LegLength(clip.skeleton), to = LegLength(skeleton);
+  if (out.poses.empty() || !(from > 1e-6) || !(to > 1e-6)) return out;
+  const double scale = to / from;
+  const Eigen::Vector3d start = clip.poses.front().root_position;
+  for (RigPose& pose : out.poses) {
+    Eigen::Vector3d& r = pose.root_position;
+    r.x() = start.x() + scale * (r.x() - start.x());
+    r.y() = start.y() + scale * (r.y() - start.y());
+    r.z() *= scale;
+  }
+  PutOnFloor(&out);
+  return out;
+}
+
 RigClip MirrorClip(const RigClip& clip) {
   auto mirror_vector = [](const Eigen::Vector3d& v) {
     return Eigen::Vector3d(-v.x(), v.y(), v.z());

@@ -1,4 +1,4 @@
-// Whole-clip operations: mirroring and putting a clip on the floor.
+// Whole-clip operations: mirroring, putting a clip on the floor, conforming to another body.
 
 #include "poise/clip_ops.h"
 
@@ -162,6 +162,48 @@ TEST(PutOnFloor, PutsThe5thPercentileLowestFootPointAtZero) {
     EXPECT_NEAR(d.y(), 0.0, 1e-15);
     EXPECT_NEAR(d.z(), -before[3], 1e-12);
   }
+}
+
+// A body uniformly 10% smaller performing the same motion is the motion
+// scaled by 0.9 about the start's ground point: an independent expectation.
+TEST(ConformToSkeleton, UniformlySmallerBodyScalesTheWholeMotion) {
+  RigClip clip = RandomClip(12, 7);
+  PutOnFloor(&clip);
+  RigSkeleton smaller = clip.skeleton;
+  for (int j = 0; j < kRigJointCount; ++j) {
+    smaller.offsets[j] *= 0.9;
+    smaller.end_offsets[j] *= 0.9;
+  }
+  EXPECT_NEAR(LegLength(smaller) / LegLength(clip.skeleton), 0.9, 1e-12);
+  const RigClip conformed = ConformToSkeleton(clip, smaller);
+  ASSERT_EQ(conformed.frame_count(), clip.frame_count());
+  const V start = clip.poses.front().root_position;
+  const V pivot(start.x(), start.y(), 0);
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    const RigGlobalPose a = ForwardKinematics(clip.skeleton, clip.poses[f]);
+    const RigGlobalPose b = ForwardKinematics(conformed.skeleton, conformed.poses[f]);
+    for (int j = 0; j < kRigJointCount; ++j) {
+      const V expected = pivot + 0.9 * (a.joint_positions[j] - pivot);
+      EXPECT_LT((b.joint_positions[j] - expected).norm(), 1e-9) << "frame " << f << " joint " << j;
+      EXPECT_TRUE(b.rotations[j].isApprox(a.rotations[j], 1e-12));
+    }
+  }
+  EXPECT_NEAR(FloorHeight(conformed), 0, 1e-12);
+}
+
+TEST(ConformToSkeleton, OwnSkeletonOnlyPutsTheClipOnTheFloor) {
+  RigClip clip = RandomClip(8, 3);
+  RigClip floored = clip;
+  PutOnFloor(&floored);
+  const RigClip conformed = ConformToSkeleton(clip, clip.skeleton);
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    EXPECT_LT((conformed.poses[f].root_position - floored.poses[f].root_position).norm(), 1e-12);
+  }
+}
+
+TEST(ConformToSkeleton, EmptyClipStaysEmpty) {
+  RigClip clip;
+  EXPECT_EQ(ConformToSkeleton(clip, DefaultRigSkeleton()).frame_count(), 0);
 }
 
 }  // namespace

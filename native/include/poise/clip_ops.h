@@ -24,6 +24,17 @@ void PutOnFloor(RigClip* clip);
 RigClip WithoutTwist(const RigClip& clip);
 RigPose WithoutTwist(const RigSkeleton& skeleton, const RigPose& pose);
 
+// Leg length of a rig skeleton: thigh plus shin, mean of both sides (metres).
+double LegLength(const RigSkeleton& skeleton);
+
+// The same motion on another body: every local rotation is kept, the root's
+// path is scaled by the ratio of the two leg lengths (about the first frame's
+// ground position, so strides fit the new legs and the clip starts where it
+// did) and the result is put on the floor. The data set conforms every clip
+// to one skeleton so that a COM path means one body, and the evaluation
+// conforms a held-out clip to the model's skeleton before taking its COM.
+RigClip ConformToSkeleton(const RigClip& clip, const RigSkeleton& skeleton);
+
 // The clip reflected through the world's X = 0 plane, with left and right
 // joints swapped (x -> -x); a valid capture of the mirror-image motion.
 RigClip MirrorClip(const RigClip& clip);
