@@ -42,8 +42,9 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
                          out.skeleton = model->skeleton();
                          GeneratorStats stats;
                          if (!a->teacher.empty()) {
-                           RigClip truth = WithoutTwist(LoadRigClip(a->teacher).clip);
-                           PutOnFloor(&truth);
+                           // On the model's body, as the data set was (clip_ops.h).
+                           const RigClip truth = ConformToSkeleton(
+                               WithoutTwist(LoadRigClip(a->teacher).clip), model->skeleton());
                            MotionGenerator generator(model, options);
                            for (int f = 0; f < static_cast<int>(com.size()); ++f) {
                              const int last = std::min(f, truth.frame_count());
@@ -56,8 +57,8 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
                          } else {
                            std::vector<RigPose> seed;
                            if (!a->seed.empty()) {
-                             RigClip seed_clip = WithoutTwist(LoadRigClip(a->seed).clip);
-                             PutOnFloor(&seed_clip);
+                             const RigClip seed_clip = ConformToSkeleton(
+                                 WithoutTwist(LoadRigClip(a->seed).clip), model->skeleton());
                              const int h = std::min(model->history(), seed_clip.frame_count());
                              seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
                            }

@@ -26,14 +26,22 @@ void AddTrainCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::Range(72, 300));
   app->add_option("--samples-per-epoch", o->samples_per_epoch,
                   "cap on samples per epoch (default: all)");
+  app->add_flag("!--no-kinematic-loss", o->kinematic_loss,
+                "ablation: train the poise preset without its position and COM losses");
+  app->add_flag("!--no-crouch-variants", o->crouch_variants,
+                "ablation: no synthetic crouch variants in the data set");
   app->add_flag("--resume", o->resume, "continue from OUTPUT.ckpt");
   app->add_flag("-q,--quiet", o->quiet, "no progress output");
   commands->push_back({app, [o] {
                          const TrainingResult r = Train(*o);
                          std::cout << "wrote " << o->output << " in " << r.seconds
                                    << " s: train loss " << r.final_train_loss
-                                   << ", validation loss " << r.final_validation_loss << " ("
-                                   << r.validation_clips.size() << " validation clips)\n";
+                                   << ", validation loss " << r.final_validation_loss;
+                         if (r.final_validation_com_cm >= 0) {
+                           std::cout << ", validation COM error " << r.final_validation_com_cm
+                                     << " cm";
+                         }
+                         std::cout << " (" << r.validation_clips.size() << " validation clips)\n";
                        }});
 }
 

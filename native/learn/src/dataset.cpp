@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 
+#include "crouch_variant.h"
 #include "poise/bvh_files.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
@@ -42,10 +43,11 @@ std::string CategoryOf(const std::string& path) {
         std::ifstream in(manifest);
         std::string line;
         while (std::getline(in, line)) {
-          const size_t a = line.find(','), b = line.find(',', a + 1);
-          if (a != std::string::npos && b != std::string::npos) {
-            table[line.substr(0, a)] = line.substr(a + 1, b - a - 1);
-          }
+          if (!line.empty() && line.back() == '\r') line.pop_back();
+          const size_t a = line.find(',');
+          if (a == std::string::npos) continue;
+          const size_t b = line.find(',', a + 1);  // npos: the category is the last column
+          table[line.substr(0, a)] = line.substr(a + 1, b == std::string::npos ? b : b - a - 1);
         }
       }
       const std::string relative = fs::relative(fs::absolute(path), dir).string();
@@ -94,14 +96,47 @@ void PrepareDataClip(const FeatureLayout& layout, DataClip* c) {
   }
 }
 
+RigClip LoadFlooredClip(const std::string& path) {
+  RigClip clip;
+  try {
+    clip = WithoutTwist(LoadRigClip(path).clip);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(
+        std::string(e.what()).find(path) == std::string::npos ? path + ": " + e.what() : e.what());
+  }
+  PutOnFloor(&clip);
+  return clip;
+}
+
 DataClip LoadDataClip(const std::string& path, const FeatureLayout& layout) {
   DataClip c;
   c.path = path;
   c.category = CategoryOf(path);
-  c.clip = WithoutTwist(LoadRigClip(path).clip);
-  PutOnFloor(&c.clip);
+  c.clip = LoadFlooredClip(path);
   PrepareDataClip(layout, &c);
   return c;
+}
+
+RigSkeleton MeanSkeleton(const std::vector<RigSkeleton>& skeletons) {
+  RigSkeleton mean;
+  for (auto& o : mean.offsets) o.setZero();
+  for (auto& o : mean.end_offsets) o.setZero();
+  if (skeletons.empty()) return DefaultRigSkeleton();
+  const double w = 0.5 / skeletons.size();
+  const auto mirror = [](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(-v.x(), v.y(), v.z());
+  };
+  for (const RigSkeleton& s : skeletons) {
+    for (int j = 0; j < kRigJointCount; ++j) {
+      mean.offsets[j] += w * (s.offsets[j] + mirror(s.offsets[RigMirror(j)]));
+      mean.end_offsets[j] += w * (s.end_offsets[j] + mirror(s.end_offsets[RigMirror(j)]));
+    }
+  }
+  return mean;
+}
+
+bool TakesCrouchVariants(const std::string& category) {
+  return category.rfind("walk", 0) == 0 || category == "idle" || category == "turn-in-place";
 }
 
 DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptions& options,
@@ -120,33 +155,61 @@ DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptio
     for (size_t i = 0; i < list.size(); ++i) plan.emplace_back(list[i], static_cast<int>(i) < held);
   }
   std::sort(plan.begin(), plan.end());
+
+  struct Loaded {
+    std::string path, category;
+    bool validation;
+    RigClip clip;
+  };
+  std::vector<Loaded> loaded;
+  std::vector<RigSkeleton> train_skeletons;
+  for (const auto& [file, validation] : plan) {
+    RigClip clip = LoadFlooredClip(file);
+    if (clip.frame_count() < 2) continue;
+    if (!validation) train_skeletons.push_back(clip.skeleton);
+    loaded.push_back({file, CategoryOf(file), validation, std::move(clip)});
+    if (log && (loaded.size() % 50 == 0 || loaded.size() == plan.size())) {
+      log("loaded " + std::to_string(loaded.size()) + "/" + std::to_string(plan.size()) + " clips");
+    }
+  }
+
   DataSet set;
   set.layout = options.layout;
-  int done = 0;
-  for (const auto& [file, validation] : plan) {
-    DataClip clip;
-    try {
-      clip = LoadDataClip(file, options.layout);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(std::string(e.what()).find(file) == std::string::npos
-                                   ? file + ": " + e.what()
-                                   : e.what());
+  set.skeleton = MeanSkeleton(train_skeletons);
+  auto add = [&](std::vector<DataClip>* target, const Loaded& l, RigClip clip, bool mirrored,
+                 bool synthetic) {
+    DataClip c;
+    c.path = l.path;
+    c.category = l.category;
+    c.mirrored = mirrored;
+    c.synthetic = synthetic;
+    c.clip = std::move(clip);
+    PrepareDataClip(options.layout, &c);
+    target->push_back(std::move(c));
+  };
+  int eligible = 0, variants = 0;
+  long variant_frames = 0;
+  for (const Loaded& l : loaded) {
+    RigClip conformed = ConformToSkeleton(l.clip, set.skeleton);
+    if (l.validation) {
+      add(&set.validation, l, std::move(conformed), false, false);
+      continue;
     }
-    if (clip.clip.frame_count() < 2) continue;
-    auto& target = validation ? set.validation : set.train;
-    if (options.mirror && !validation) {
-      DataClip mirrored;
-      mirrored.path = clip.path;
-      mirrored.category = clip.category;
-      mirrored.mirrored = true;
-      mirrored.clip = MirrorClip(clip.clip);
-      PrepareDataClip(options.layout, &mirrored);
-      target.push_back(std::move(mirrored));
+    if (options.crouch_variants && TakesCrouchVariants(l.category) && eligible++ % 2 == 0) {
+      CrouchProfile profile;
+      profile.max_depth = variants % 2 == 0 ? 0.12 : 0.24;
+      profile.period = 5.0 + (variants % 3);
+      profile.phase = 0.7 * variants;  // a different part of the dip in each clip
+      ++variants;
+      variant_frames += conformed.frame_count();
+      add(&set.train, l, CrouchVariant(conformed, profile), false, true);
     }
-    target.push_back(std::move(clip));
-    if (log && (++done % 50 == 0 || done == static_cast<int>(plan.size()))) {
-      log("loaded " + std::to_string(done) + "/" + std::to_string(plan.size()) + " clips");
-    }
+    if (options.mirror) add(&set.train, l, MirrorClip(conformed), true, false);
+    add(&set.train, l, std::move(conformed), false, false);
+  }
+  if (log && variants > 0) {
+    log("crouch variants: " + std::to_string(variants) + " clips (" +
+        std::to_string(variant_frames) + " frames)");
   }
   return set;
 }

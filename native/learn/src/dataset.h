@@ -1,8 +1,12 @@
 // The training data set, built automatically from folders of BVH files.
 //
 // Every clip is retargeted onto the rig (30 fps, metres, Z up), put on the
-// floor (its 5th-percentile foot height at z = 0) and, as augmentation,
-// mirrored left/right. Every frame of every clip is a sample: the previous H
+// floor (its 5th-percentile foot height at z = 0) and conformed to one
+// skeleton, the mean of the training clips' (clip_ops.h: rotations kept, the
+// root path scaled by leg length), so that a COM path always means the same
+// body, the one the model animates. As augmentation, training clips are
+// mirrored left/right, and walking and standing clips get synthetic crouch
+// variants (crouch_variant.h). Every frame of every clip is a sample: the previous H
 // poses (padded at the start of a clip with its first pose), the COM inputs,
 // and the pose of the frame as the target, all in the body frame of the
 // previous frame (features.h). The split into training and validation clips
@@ -24,6 +28,7 @@ struct DataClip {
   std::string path;      // source file
   std::string category;  // from manifest.csv, or "uncategorised"
   bool mirrored = false;
+  bool synthetic = false;  // a crouch variant, not captured motion
   RigClip clip;
   std::vector<Eigen::Vector3d> com;            // per frame, world
   std::vector<std::array<float, 2>> contacts;  // left, right foot: 1 = planted
@@ -36,10 +41,14 @@ struct DataSetOptions {
   unsigned seed = 1;
   double validation_fraction = 0.15;
   bool mirror = true;
+  // One crouch variant for every second training clip of the walking and
+  // standing categories, alternately 12 and 24 cm deep at the deepest.
+  bool crouch_variants = true;
 };
 
 struct DataSet {
   FeatureLayout layout;
+  RigSkeleton skeleton;  // every clip's, the mean of the training clips'
   std::vector<DataClip> train, validation;
   long train_frames() const;
   long validation_frames() const;
@@ -48,9 +57,16 @@ struct DataSet {
 // Categories from a manifest.csv beside or above the files ("file,category,...").
 std::string CategoryOf(const std::string& path);
 
-// Loads a clip for training or evaluation: retargeted, on the floor, with
-// COM, contact labels and frame features.
+// Loads a clip for training or evaluation: retargeted, twist-free, on the
+// floor, on its own skeleton, with COM, contact labels and frame features.
 DataClip LoadDataClip(const std::string& path, const FeatureLayout& layout);
+// The clip as the data set and the evaluation read it, before conforming:
+// retargeted, twist-free, on the floor. Errors name the file.
+RigClip LoadFlooredClip(const std::string& path);
+// The mean of the skeletons and of their mirror images (so it is symmetric).
+RigSkeleton MeanSkeleton(const std::vector<RigSkeleton>& skeletons);
+// True for the categories that get crouch variants (walking and standing).
+bool TakesCrouchVariants(const std::string& category);
 // Recomputes COM, contacts and features after the clip's poses changed.
 void PrepareDataClip(const FeatureLayout& layout, DataClip* clip);
 

@@ -147,8 +147,10 @@ std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string
 }
 
 ClipScore ScoreClip(const Method& method, const std::string& path, bool teacher) {
-  RigClip truth = WithoutTwist(LoadRigClip(path).clip);  // as in the data set
-  PutOnFloor(&truth);
+  // As in the data set: twist-free, on the floor, and on the body the method
+  // animates, so that the COM path asked for is one that body can follow.
+  const RigClip loaded = LoadFlooredClip(path);
+  const RigClip truth = ConformToSkeleton(loaded, method.skeleton(loaded));
   const std::vector<Eigen::Vector3d> com = CenterOfMassTrack(truth);
   ClipScore s;
   s.path = path;
@@ -157,7 +159,7 @@ ClipScore ScoreClip(const Method& method, const std::string& path, bool teacher)
   s.setting = teacher ? "teacher" : "autoregressive";
   s.frames = truth.frame_count();
   RigClip generated;
-  generated.skeleton = method.skeleton(truth);
+  generated.skeleton = truth.skeleton;
   generated.poses = method.Generate(truth, com, teacher, &s.non_finite_frames);
   s.pose = ComparePoses(generated, truth);
   double mean, max;

@@ -12,6 +12,7 @@
 #include "dataset.h"
 #include "model_impl.h"
 #include "poise/clip_ops.h"
+#include "torch_kinematics.h"
 
 namespace poise {
 namespace {
@@ -25,7 +26,14 @@ struct Recipe {
   double learning_rate;
   bool adam;
   double history_noise;  // std of noise on the normalised history
+  // Kinematic losses (poise preset), on errors in units of kKinematicScale:
+  // the predicted pose's joint and end positions against the target's, and
+  // its COM against the input COM it was asked to follow.
+  double position_weight = 0;
+  double com_weight = 0;
 };
+
+constexpr double kKinematicScale = 0.05;  // metres
 
 Recipe RecipeFor(const FeatureLayout& layout) {
   Recipe r;
@@ -49,6 +57,8 @@ Recipe RecipeFor(const FeatureLayout& layout) {
     r.learning_rate = 1e-3;  // Adam
     r.adam = true;
     r.history_noise = 0.1;
+    r.position_weight = 0.1;
+    r.com_weight = 1.0;
   }
   return r;
 }
@@ -114,6 +124,7 @@ RigPose StandingPose(const std::vector<DataClip>& clips, double* out_height) {
   double height = 0;
   long count = 0;
   for (const DataClip& c : clips) {
+    if (c.synthetic) continue;
     for (int f = 1; f < c.clip.frame_count(); ++f) {
       if ((c.com[f] - c.com[f - 1]).norm() * RigClip::kFps > 0.05) continue;
       if (c.contacts[f][0] < 0.5f || c.contacts[f][1] < 0.5f) continue;
@@ -145,17 +156,6 @@ RigPose StandingPose(const std::vector<DataClip>& clips, double* out_height) {
   return pose;
 }
 
-RigSkeleton MeanSkeleton(const std::vector<DataClip>& clips) {
-  RigSkeleton s;
-  for (const DataClip& c : clips) {
-    for (int j = 0; j < kRigJointCount; ++j) {
-      s.offsets[j] += c.clip.skeleton.offsets[j] / clips.size();
-      s.end_offsets[j] += c.clip.skeleton.end_offsets[j] / clips.size();
-    }
-  }
-  return s;
-}
-
 std::string FormatSeconds(double s) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%d:%02d", static_cast<int>(s) / 60,
@@ -163,11 +163,20 @@ std::string FormatSeconds(double s) {
   return buffer;
 }
 
-double Evaluate(ModelImpl& impl, const std::vector<DataClip>& clips,
-                const std::vector<SampleRef>& samples, int batch_size) {
+// Teacher-forced validation: normalised MSE, and (poise preset) the mean
+// distance between the predicted pose's COM and the input COM, metres.
+struct Validation {
+  double loss = 0;
+  double com_m = -1;  // -1: not measured
+};
+
+Validation Evaluate(ModelImpl& impl, const std::vector<DataClip>& clips,
+                    const std::vector<SampleRef>& samples, int batch_size) {
   torch::NoGradGuard no_grad;
   impl.network->eval();
-  double sum = 0;
+  const bool com = impl.layout.preset == Preset::kPoise;
+  const TorchRig rig(impl.skeleton);
+  double sum = 0, com_sum = 0;
   size_t n = 0;
   for (size_t begin = 0; begin < samples.size(); begin += batch_size) {
     const size_t end = std::min(samples.size(), begin + batch_size);
@@ -175,10 +184,20 @@ double Evaluate(ModelImpl& impl, const std::vector<DataClip>& clips,
     const auto h = (b.history - impl.norm.pose_mean) / impl.norm.pose_std;
     const auto c = (b.com - impl.norm.com_mean) / impl.norm.com_std;
     const auto t = (b.target - impl.norm.out_mean) / impl.norm.out_std;
-    sum += torch::mse_loss(impl.network->forward(h, c), t).item<double>() * (end - begin);
+    const auto out = impl.network->forward(h, c);
+    sum += torch::mse_loss(out, t).item<double>() * (end - begin);
+    if (com) {
+      const auto predicted =
+          rig.CenterOfMass(rig.Points(out * impl.norm.out_std + impl.norm.out_mean));
+      const auto wanted = b.com.index({torch::indexing::Slice(), torch::indexing::Slice(0, 3)});
+      com_sum += (predicted - wanted).norm(2, -1).sum().item<double>();
+    }
     n += end - begin;
   }
-  return n ? sum / n : 0;
+  Validation v;
+  v.loss = n ? sum / n : 0;
+  if (com && n) v.com_m = com_sum / n;
+  return v;
 }
 
 }  // namespace
@@ -198,6 +217,7 @@ TrainingResult Train(const TrainingOptions& options) {
   DataSetOptions data_options;
   data_options.layout = layout;
   data_options.seed = options.seed;
+  data_options.crouch_variants = options.crouch_variants;
   const DataSet data = BuildDataSet(options.folders, data_options, log);
   if (data.train.empty()) throw std::runtime_error("no training clips");
   log("data set: " + std::to_string(data.train.size()) + " training clips (" +
@@ -216,7 +236,10 @@ TrainingResult Train(const TrainingOptions& options) {
     validation_samples = every;
   }
   ComputeNormalisation(layout, data.train, train_samples, &impl->norm);
-  impl->skeleton = MeanSkeleton(data.train);
+  impl->skeleton = data.skeleton;
+  const TorchRig rig(data.skeleton);
+  const bool kinematic_loss = layout.preset == Preset::kPoise && options.kinematic_loss &&
+                              (recipe.position_weight > 0 || recipe.com_weight > 0);
   double standing_height = 0;
   impl->standing_pose = StandingPose(data.train, &standing_height);
 
@@ -288,7 +311,23 @@ TrainingResult Train(const TrainingOptions& options) {
       const auto c = (batch.com - impl->norm.com_mean) / impl->norm.com_std;
       const auto t = (batch.target - impl->norm.out_mean) / impl->norm.out_std;
       optimizer->zero_grad();
-      const torch::Tensor loss = torch::mse_loss(impl->network->forward(h, c), t);
+      const torch::Tensor out = impl->network->forward(h, c);
+      torch::Tensor loss = torch::mse_loss(out, t);
+      if (kinematic_loss) {
+        const torch::Tensor points = rig.Points(out * impl->norm.out_std + impl->norm.out_mean);
+        torch::Tensor target_points;
+        {
+          torch::NoGradGuard no_grad;
+          target_points = rig.Points(batch.target);
+        }
+        const torch::Tensor com_target =
+            batch.com.index({torch::indexing::Slice(), torch::indexing::Slice(0, 3)});
+        const double scale = 1.0 / (kKinematicScale * kKinematicScale);
+        loss = loss +
+               recipe.position_weight * scale * (points - target_points).pow(2).sum(-1).mean() +
+               recipe.com_weight * scale *
+                   (rig.CenterOfMass(points) - com_target).pow(2).sum(-1).mean();
+      }
       loss.backward();
       optimizer->step();
       loss_sum += loss.item<double>();
@@ -303,13 +342,18 @@ TrainingResult Train(const TrainingOptions& options) {
       }
     }
     result.final_train_loss = loss_sum / std::max<long>(1, batches);
-    result.final_validation_loss = Evaluate(*impl, data.validation, validation_samples, 1024);
+    const Validation validation = Evaluate(*impl, data.validation, validation_samples, 1024);
+    result.final_validation_loss = validation.loss;
+    result.final_validation_com_cm = validation.com_m < 0 ? -1 : 100 * validation.com_m;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     if (bar) std::fprintf(stderr, "\n");
     log("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(recipe.epochs) +
         ": train loss " + std::to_string(result.final_train_loss) + ", validation loss " +
-        std::to_string(result.final_validation_loss) + ", " + FormatSeconds(elapsed) +
-        " elapsed, ~" +
+        std::to_string(result.final_validation_loss) +
+        (validation.com_m < 0
+             ? std::string()
+             : ", validation COM error " + std::to_string(result.final_validation_com_cm) + " cm") +
+        ", " + FormatSeconds(elapsed) + " elapsed, ~" +
         FormatSeconds(elapsed / (epoch + 1 - first_epoch) * (recipe.epochs - epoch - 1)) + " left");
 
     // The model after every epoch, and the resumable state.
@@ -319,9 +363,12 @@ TrainingResult Train(const TrainingOptions& options) {
                         std::to_string(result.final_validation_loss)},
         {"epochs", epoch + 1},
         {"seed", options.seed},
+        {"kinematic_loss", kinematic_loss},
+        {"crouch_variants", options.crouch_variants},
         {"threads", options.threads},
         {"train_loss", result.final_train_loss},
         {"validation_loss", result.final_validation_loss},
+        {"validation_com_cm", result.final_validation_com_cm},
         {"validation_clips", result.validation_clips},
         {"standing_height", standing_height}};
     torch::serialize::OutputArchive archive;

@@ -7,11 +7,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
+#include "crouch_variant.h"
 #include "dataset.h"
 #include "model_impl.h"
+#include "poise/center_of_mass.h"
+#include "poise/kinematics.h"
 #include "poise/motion_generator.h"
 #include "poise/training.h"
+#include "torch_kinematics.h"
 
 namespace poise {
 namespace {
@@ -229,6 +234,113 @@ TEST(Generation, RefusesNonFiniteComAndClampsJumps) {
   for (size_t f = 1; f < poses.size(); ++f) {
     EXPECT_LT((poses[f].root_position - poses[f - 1].root_position).norm(), 1.0) << "frame " << f;
   }
+}
+
+// The differentiable FK and COM used by the kinematic losses against the
+// Eigen ones (an independent implementation, in double precision).
+TEST(TorchKinematics, MatchesForwardKinematicsAndCenterOfMass) {
+  const FeatureLayout layout = FeatureLayout::For(Preset::kPoise, 72);
+  RigSkeleton skeleton = DefaultRigSkeleton();
+  skeleton.offsets[kLeftForeArm].z() -= 0.03;  // not symmetric
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int n = 16;
+  torch::Tensor features = torch::empty({n, layout.pose_size()});
+  std::vector<RigPose> poses(n);
+  for (int i = 0; i < n; ++i) {
+    poses[i].root_position = {u(rng), u(rng), 0.9 + 0.1 * u(rng)};
+    for (auto& q : poses[i].local_rotations) {
+      q = Eigen::Quaterniond(
+          Eigen::AngleAxisd(1.5 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()));
+    }
+    EncodePose(layout, poses[i], BodyFrame{}, features[i].data_ptr<float>());
+  }
+  const TorchRig rig(skeleton);
+  const torch::Tensor points = rig.Points(features);
+  const torch::Tensor com = rig.CenterOfMass(points);
+  ASSERT_EQ(points.size(1), 2 * kRigJointCount);
+  for (int i = 0; i < n; ++i) {
+    const RigGlobalPose g = ForwardKinematics(skeleton, poses[i]);
+    for (int j = 0; j < kRigJointCount; ++j) {
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(points[i][j][k].item<float>(), g.joint_positions[j][k], 2e-5);
+        EXPECT_NEAR(points[i][kRigJointCount + j][k].item<float>(), g.tail_positions[j][k], 2e-5);
+      }
+    }
+    const Eigen::Vector3d expected = CenterOfMass(skeleton, poses[i]);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(com[i][k].item<float>(), expected[k], 2e-5);
+  }
+}
+
+TEST(CrouchVariant, KeepsTheAnklesWhereTheyWereAndLowersTheBody) {
+  const RigClip walk =
+      LoadFlooredClip(std::string(POISE_FIXTURES_DIR) + "/mocap/wd2_WalkForwardNormal00_60f.bvh");
+  CrouchProfile profile;
+  profile.max_depth = 0.24;
+  profile.period = 2.0;  // 60 frames: the deepest point is frame 30
+  const RigClip crouch = CrouchVariant(walk, profile);
+  ASSERT_EQ(crouch.frame_count(), walk.frame_count());
+  EXPECT_NEAR(profile.DepthAt(30), 0.24, 1e-12);
+  EXPECT_NEAR(profile.DepthAt(0), 0.0, 1e-12);
+  for (int f = 0; f < walk.frame_count(); ++f) {
+    const RigGlobalPose a = ForwardKinematics(walk.skeleton, walk.poses[f]);
+    const RigGlobalPose b = ForwardKinematics(crouch.skeleton, crouch.poses[f]);
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      EXPECT_LT((a.joint_positions[foot] - b.joint_positions[foot]).norm(), 1e-3) << "frame " << f;
+      EXPECT_LT((a.tail_positions[foot] - b.tail_positions[foot]).norm(), 1e-3) << "toes, " << f;
+    }
+    EXPECT_NEAR(a.joint_positions[kHips].z() - b.joint_positions[kHips].z(), profile.DepthAt(f),
+                1e-9);
+    // The knees bend forward (-Y is the rig's forward at rest; the walk goes
+    // along its heading): the knee is ahead of the hip-ankle line.
+    for (int upleg : {kLeftUpLeg, kRightUpLeg}) {
+      const Eigen::Vector3d forward = b.rotations[kHips] * Eigen::Vector3d(0, -1, 0);
+      const Eigen::Vector3d hip = b.joint_positions[upleg], knee = b.joint_positions[upleg + 1],
+                            ankle = b.joint_positions[upleg + 2];
+      const Eigen::Vector3d mid =
+          hip + (ankle - hip).dot(knee - hip) / (ankle - hip).squaredNorm() * (ankle - hip);
+      if (profile.DepthAt(f) > 0.1) EXPECT_GT((knee - mid).dot(forward), 0.0) << "frame " << f;
+    }
+  }
+  const double drop = CenterOfMass(walk.skeleton, walk.poses[30]).z() -
+                      CenterOfMass(crouch.skeleton, crouch.poses[30]).z();
+  EXPECT_GT(drop, 0.15) << "the COM sinks with the body";
+  EXPECT_LT(drop, 0.24) << "the legs fold below the root, so the COM sinks less than the root";
+}
+
+// The data set puts every clip on one symmetric skeleton and adds crouch
+// variants to walking clips of the training split only.
+TEST(DataSet, ConformsEveryClipToOneBodyAndAddsCrouchVariantsToTraining) {
+  const fs::path dir = TempPath("walks");
+  fs::create_directories(dir);
+  std::ofstream manifest(dir / "manifest.csv");
+  manifest << "file,category\n";
+  for (const char* name : {"69_01_1_60f.bvh", "wd2_WalkForwardNormal00_60f.bvh",
+                           "wd2_cross_walk_0d_01_60f.bvh", "002_04_120f.bvh"}) {
+    fs::copy_file(fs::path(POISE_FIXTURES_DIR) / "mocap" / name, dir / name,
+                  fs::copy_options::overwrite_existing);
+    manifest << name << ",walk\n";
+  }
+  manifest.close();
+  DataSetOptions options;
+  options.layout = FeatureLayout::For(Preset::kPoise, 72);
+  options.validation_fraction = 0.25;
+  const DataSet set = BuildDataSet({dir.string()}, options, {});
+  ASSERT_EQ(set.validation.size(), 1u);
+  int synthetic = 0;
+  for (const auto* list : {&set.train, &set.validation}) {
+    for (const DataClip& c : *list) {
+      synthetic += c.synthetic;
+      EXPECT_TRUE(!c.synthetic || list == &set.train);
+      for (int j = 0; j < kRigJointCount; ++j) {
+        EXPECT_EQ(c.clip.skeleton.offsets[j], set.skeleton.offsets[j]) << c.path;
+      }
+    }
+  }
+  EXPECT_EQ(synthetic, 2) << "every second of the three training walks";
+  EXPECT_EQ(set.train.size(), 3u * 2 + 2) << "originals, mirrors and crouch variants";
+  EXPECT_NEAR(set.skeleton.offsets[kLeftUpLeg].x(), -set.skeleton.offsets[kRightUpLeg].x(), 1e-12);
+  EXPECT_NEAR(set.skeleton.offsets[kLeftUpLeg].z(), set.skeleton.offsets[kRightUpLeg].z(), 1e-12);
 }
 
 // Options for a tiny training run on the committed fixtures (seconds).

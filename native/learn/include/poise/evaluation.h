@@ -1,7 +1,8 @@
 // Evaluating generation on held-out clips: `poise eval`.
 //
-// For each clip: put it on the floor, extract its COM path, generate from it
-// and compare with the clip, in two settings:
+// For each clip: put it on the floor, conform it to the body the method
+// animates (a model's skeleton; clip_ops.h ConformToSkeleton), extract its
+// COM path, generate from it and compare with the clip, in two settings:
 //   teacher:        the true previous H poses are the history (paper setting 1);
 //   autoregressive: each generated pose feeds the next frame (setting 2),
 //                   starting from the clip's first pose.
@@ -42,6 +43,7 @@ class Method {
   virtual std::vector<RigPose> Generate(const RigClip& truth,
                                         const std::vector<Eigen::Vector3d>& com, bool teacher,
                                         int* out_non_finite) const = 0;
+  // The body the method animates; the clip is conformed to it before scoring.
   virtual RigSkeleton skeleton(const RigClip& truth) const = 0;
   // Frames whose prediction lies far outside the training data (0 if unknown).
   virtual int OutOfDistribution(const std::vector<RigPose>& poses) const { return 0; }

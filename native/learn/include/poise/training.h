@@ -20,6 +20,10 @@ struct TrainingOptions {
   int batch_size = 256;
   // Upper bound on samples drawn per epoch (0: all); keeps an epoch short.
   long samples_per_epoch = 0;
+  // Ablation switches (poise preset; both on by default): the kinematic
+  // losses on positions and COM, and the synthetic crouch variants.
+  bool kinematic_loss = true;
+  bool crouch_variants = true;
   bool resume = false;
   bool quiet = false;  // no progress bar
 };
@@ -28,6 +32,7 @@ struct TrainingResult {
   std::shared_ptr<Model> model;
   double final_train_loss = 0;
   double final_validation_loss = 0;
+  double final_validation_com_cm = -1;  // teacher-forced, poise preset; -1: not measured
   double seconds = 0;
   int resumed_from_epoch = 0;  // epochs already done in the checkpoint (0: a fresh start)
   std::vector<std::string> validation_clips;
