@@ -28,6 +28,8 @@ void AddTrainCommand(CLI::App& root, std::vector<Command>* commands) {
                   "cap on samples per epoch (default: all)");
   app->add_flag("!--no-kinematic-loss", o->kinematic_loss,
                 "ablation: train the poise preset without its position and COM losses");
+  app->add_flag("!--no-rollout", o->rollout,
+                "ablation: train the poise preset on captured histories only");
   app->add_flag("!--no-crouch-variants", o->crouch_variants,
                 "ablation: no synthetic crouch variants in the data set");
   app->add_flag("--resume", o->resume, "continue from OUTPUT.ckpt");

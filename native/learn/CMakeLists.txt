@@ -10,6 +10,7 @@ add_library(poise_learn STATIC
   src/evaluation.cpp
   src/crouch_variant.cpp
   src/torch_kinematics.cpp
+  src/rollout_tracks.cpp
 )
 target_include_directories(poise_learn PUBLIC include PRIVATE src)
 target_link_libraries(poise_learn PUBLIC poise_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)

@@ -214,17 +214,14 @@ DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptio
   return set;
 }
 
-namespace {
-
-// Writes frame f's features re-expressed in `frame`: only the root and the
-// Hips depend on the frame, so the stored world features are patched.
-void FeaturesInFrame(const FeatureLayout& layout, const DataClip& c, int f, const BodyFrame& frame,
-                     float* out) {
+void FeaturesInFrame(const FeatureLayout& layout, const float* world_features,
+                     const Eigen::Vector3d& root_world, const Eigen::Quaterniond& hips_world,
+                     const BodyFrame& frame, float* out) {
   const int p = layout.pose_size();
-  std::copy_n(&c.world_features[static_cast<size_t>(f) * p], p, out);
-  const Eigen::Vector3d root = frame.ToBody(c.clip.poses[f].root_position);
+  std::copy_n(world_features, p, out);
+  const Eigen::Vector3d root = frame.ToBody(root_world);
   const Eigen::Quaterniond yaw(Eigen::AngleAxisd(frame.yaw, Eigen::Vector3d::UnitZ()));
-  const Eigen::Quaterniond hips = yaw.conjugate() * c.hips_world[f];
+  const Eigen::Quaterniond hips = yaw.conjugate() * hips_world;
   if (layout.preset == Preset::kPaper) {
     Eigen::AngleAxisd aa(hips.w() < 0 ? Eigen::Quaterniond(-hips.coeffs()) : hips);
     const Eigen::Vector3d v = aa.axis() * aa.angle();
@@ -236,6 +233,15 @@ void FeaturesInFrame(const FeatureLayout& layout, const DataClip& c, int f, cons
     for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(root[k]);
     ToSixD(hips.toRotationMatrix(), out + 3);
   }
+}
+
+namespace {
+
+// Frame f of a clip re-expressed in `frame`.
+void FeaturesInFrame(const FeatureLayout& layout, const DataClip& c, int f, const BodyFrame& frame,
+                     float* out) {
+  FeaturesInFrame(layout, &c.world_features[static_cast<size_t>(f) * layout.pose_size()],
+                  c.clip.poses[f].root_position, c.hips_world[f], frame, out);
 }
 
 }  // namespace

@@ -78,6 +78,13 @@ DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptio
 void WriteSample(const FeatureLayout& layout, const DataClip& clip, int t, float* history,
                  float* com, float* target);
 
+// Pose features stored in the identity frame (world_features, as EncodePose
+// writes them with BodyFrame{}) re-expressed in `frame`: only the root and the
+// Hips depend on the frame, so they are patched. Writes pose_size() values.
+void FeaturesInFrame(const FeatureLayout& layout, const float* world_features,
+                     const Eigen::Vector3d& root_world, const Eigen::Quaterniond& hips_world,
+                     const BodyFrame& frame, float* out);
+
 // Contact labels: a foot is planted when its lowest point is within 4 cm of
 // the floor and moves slower than 0.5 m/s.
 std::vector<std::array<float, 2>> FootContacts(const RigClip& clip);

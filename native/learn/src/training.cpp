@@ -12,6 +12,7 @@
 #include "dataset.h"
 #include "model_impl.h"
 #include "poise/clip_ops.h"
+#include "rollout_tracks.h"
 #include "torch_kinematics.h"
 
 namespace poise {
@@ -31,6 +32,10 @@ struct Recipe {
   // its COM against the input COM it was asked to follow.
   double position_weight = 0;
   double com_weight = 0;
+  // Rollout training (rollout_tracks.h), poise preset: from this epoch on
+  // (0-based), this fraction of every batch has the network's own history.
+  int rollout_from_epoch = -1;  // -1: never
+  double rollout_fraction = 0;
 };
 
 constexpr double kKinematicScale = 0.05;  // metres
@@ -59,6 +64,8 @@ Recipe RecipeFor(const FeatureLayout& layout) {
     r.history_noise = 0.1;
     r.position_weight = 0.1;
     r.com_weight = 1.0;
+    r.rollout_from_epoch = -2;  // set from the epoch count: the second half
+    r.rollout_fraction = 0.5;
   }
   return r;
 }
@@ -209,6 +216,8 @@ TrainingResult Train(const TrainingOptions& options) {
   const FeatureLayout layout = FeatureLayout::For(ParsePreset(options.preset), options.history);
   Recipe recipe = RecipeFor(layout);
   if (options.epochs > 0) recipe.epochs = options.epochs;
+  if (recipe.rollout_from_epoch == -2) recipe.rollout_from_epoch = recipe.epochs / 2;
+  if (!options.rollout) recipe.rollout_from_epoch = -1;
   const bool bar = !options.quiet && isatty(2);
   auto log = [&](const std::string& s) {
     if (!options.quiet) std::fprintf(stderr, "%s\n", s.c_str());
@@ -286,6 +295,13 @@ TrainingResult Train(const TrainingOptions& options) {
                              : static_cast<long>(train_samples.size());
   const long batches = (per_epoch + options.batch_size - 1) / options.batch_size;
   const auto train_start = Clock::now();
+  std::unique_ptr<RolloutTracks> tracks;
+  std::string recipe_notes;
+  if (kinematic_loss) recipe_notes += ", kinematic losses";
+  if (recipe.rollout_from_epoch >= 0) {
+    recipe_notes += ", rollout from epoch " + std::to_string(recipe.rollout_from_epoch + 1);
+  }
+  if (options.crouch_variants) recipe_notes += ", crouch variants";
   for (int epoch = first_epoch; epoch < recipe.epochs; ++epoch) {
     std::mt19937 rng(options.seed * 1000003u + epoch);
     std::shuffle(train_samples.begin(), train_samples.end(), rng);
@@ -302,10 +318,34 @@ TrainingResult Train(const TrainingOptions& options) {
     }
     impl->network->train();
     double loss_sum = 0;
+    const bool rollout = recipe.rollout_from_epoch >= 0 && epoch >= recipe.rollout_from_epoch;
+    if (rollout && !tracks) {
+      const int count = std::max(1, static_cast<int>(recipe.rollout_fraction * options.batch_size));
+      tracks = std::make_unique<RolloutTracks>(&data.train, layout, count, options.seed + 17);
+      log("rollout training from epoch " + std::to_string(epoch + 1) + ": " +
+          std::to_string(count) + " of every " + std::to_string(options.batch_size) +
+          " samples have the network's own history");
+    }
+    const int rollout_count = rollout ? tracks->size() : 0;
+    size_t cursor = 0;
     for (long b = 0; b < batches; ++b) {
-      const size_t begin = b * options.batch_size;
-      const size_t end = std::min<size_t>(per_epoch, begin + options.batch_size);
+      // Captured-history samples, then (rollout epochs) one sample per track.
+      const size_t begin = std::min<size_t>(cursor, per_epoch);
+      const size_t end =
+          std::min<size_t>(per_epoch, begin + std::max(1, options.batch_size - rollout_count));
+      cursor = end;
       Batch batch = MakeBatch(layout, data.train, train_samples, begin, end);
+      if (rollout_count > 0) {
+        Batch r;
+        r.history = torch::empty({rollout_count, layout.history, layout.pose_size()});
+        r.com = torch::empty({rollout_count, layout.com_size()});
+        r.target = torch::empty({rollout_count, layout.output_size()});
+        tracks->WriteSamples(r.history.data_ptr<float>(), r.com.data_ptr<float>(),
+                             r.target.data_ptr<float>());
+        batch.history = torch::cat({batch.history, r.history});
+        batch.com = torch::cat({batch.com, r.com});
+        batch.target = torch::cat({batch.target, r.target});
+      }
       auto h = (batch.history - impl->norm.pose_mean) / impl->norm.pose_std;
       if (recipe.history_noise > 0) h = h + recipe.history_noise * torch::randn_like(h);
       const auto c = (batch.com - impl->norm.com_mean) / impl->norm.com_std;
@@ -330,6 +370,12 @@ TrainingResult Train(const TrainingOptions& options) {
       }
       loss.backward();
       optimizer->step();
+      if (rollout_count > 0) {
+        const int64_t first = static_cast<int64_t>(end - begin);
+        const torch::Tensor raw =
+            (out.detach().slice(0, first) * impl->norm.out_std + impl->norm.out_mean).contiguous();
+        tracks->Advance(raw.data_ptr<float>(), static_cast<int>(raw.size(1)));
+      }
       loss_sum += loss.item<double>();
       if (bar && (b % 20 == 0 || b + 1 == batches)) {
         const double elapsed = std::chrono::duration<double>(Clock::now() - train_start).count();
@@ -359,12 +405,13 @@ TrainingResult Train(const TrainingOptions& options) {
     // The model after every epoch, and the resumable state.
     impl->training = {
         {"summary", "trained " + std::to_string(epoch + 1) + " epochs on " +
-                        std::to_string(data.train.size()) + " clips, validation loss " +
-                        std::to_string(result.final_validation_loss)},
+                        std::to_string(data.train.size()) + " clips" + recipe_notes +
+                        ", validation loss " + std::to_string(result.final_validation_loss)},
         {"epochs", epoch + 1},
         {"seed", options.seed},
         {"kinematic_loss", kinematic_loss},
         {"crouch_variants", options.crouch_variants},
+        {"rollout_from_epoch", recipe.rollout_from_epoch < 0 ? -1 : recipe.rollout_from_epoch + 1},
         {"threads", options.threads},
         {"train_loss", result.final_train_loss},
         {"validation_loss", result.final_validation_loss},

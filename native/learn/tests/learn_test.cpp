@@ -16,6 +16,7 @@
 #include "poise/kinematics.h"
 #include "poise/motion_generator.h"
 #include "poise/training.h"
+#include "rollout_tracks.h"
 #include "torch_kinematics.h"
 
 namespace poise {
@@ -343,6 +344,35 @@ TEST(DataSet, ConformsEveryClipToOneBodyAndAddsCrouchVariantsToTraining) {
   EXPECT_NEAR(set.skeleton.offsets[kLeftUpLeg].z(), set.skeleton.offsets[kRightUpLeg].z(), 1e-12);
 }
 
+// With a perfect network (its output is the target), a rollout track's
+// samples are exactly the data set's samples for the same clip and frame.
+TEST(RolloutTracks, WithPerfectPredictionsTheSamplesAreTheCapturedOnes) {
+  const FeatureLayout layout = FeatureLayout::For(Preset::kPoise, 72);
+  const std::vector<DataClip> clips = {
+      LoadDataClip(std::string(POISE_FIXTURES_DIR) + "/mocap/69_01_1_60f.bvh", layout),
+      LoadDataClip(std::string(POISE_FIXTURES_DIR) + "/mocap/wd2_cross_walk_0d_01_60f.bvh",
+                   layout)};
+  RolloutTracks tracks(&clips, layout, 6, 3);
+  const int h = layout.history, p = layout.pose_size(), o = layout.output_size();
+  const int c = layout.com_size(), n = tracks.size();
+  std::vector<float> history(n * h * p), com(n * c), target(n * o);
+  std::vector<float> expected_history(h * p), expected_com(c), expected_target(o);
+  for (int step = 0; step < 30; ++step) {
+    tracks.WriteSamples(history.data(), com.data(), target.data());
+    for (int i = 0; i < n; ++i) {
+      WriteSample(layout, clips[tracks.clip(i)], tracks.frame(i), expected_history.data(),
+                  expected_com.data(), expected_target.data());
+      for (int k = 0; k < h * p; ++k) {
+        ASSERT_NEAR(history[i * h * p + k], expected_history[k], 1e-4)
+            << "step " << step << " track " << i << " value " << k;
+      }
+      for (int k = 0; k < c; ++k) ASSERT_NEAR(com[i * c + k], expected_com[k], 1e-4);
+      for (int k = 0; k < o; ++k) ASSERT_NEAR(target[i * o + k], expected_target[k], 1e-4);
+    }
+    tracks.Advance(target.data(), o);
+  }
+}
+
 // Options for a tiny training run on the committed fixtures (seconds).
 TrainingOptions TinyTraining(const std::string& name, int epochs) {
   TrainingOptions options;
@@ -359,6 +389,7 @@ TrainingOptions TinyTraining(const std::string& name, int epochs) {
 
 TEST(Training, TinyModelLearnsTheFixturesInSeconds) {
   TrainingOptions options = TinyTraining("tiny.pmdl", 12);
+  options.rollout = false;  // rollout samples are harder: the losses would not compare
   const TrainingResult first = [&] {
     TrainingOptions one = options;
     one.epochs = 1;
@@ -383,6 +414,14 @@ TEST(Training, IsDeterministicForASeedAndThreadCount) {
   options.seed = 2;
   options.output = TempPath("det_c.pmdl").string();
   EXPECT_NE(Train(options).final_train_loss, a.final_train_loss) << "the seed must matter";
+}
+
+TEST(Training, RolloutEpochsTrainAndStayFinite) {
+  TrainingOptions options = TinyTraining("rollout.pmdl", 2);  // rollout in the second epoch
+  const TrainingResult r = Train(options);
+  ASSERT_TRUE(r.model);
+  EXPECT_TRUE(std::isfinite(r.final_train_loss));
+  EXPECT_NE(r.model->Describe().find("rollout"), std::string::npos) << r.model->Describe();
 }
 
 TEST(Training, ResumesFromTheCheckpointOfTheLastEpoch) {

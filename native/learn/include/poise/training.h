@@ -20,9 +20,11 @@ struct TrainingOptions {
   int batch_size = 256;
   // Upper bound on samples drawn per epoch (0: all); keeps an epoch short.
   long samples_per_epoch = 0;
-  // Ablation switches (poise preset; both on by default): the kinematic
-  // losses on positions and COM, and the synthetic crouch variants.
+  // Ablation switches (all on by default): the kinematic losses on positions
+  // and COM and rollout training (poise preset), and the synthetic crouch
+  // variants in the data set.
   bool kinematic_loss = true;
+  bool rollout = true;
   bool crouch_variants = true;
   bool resume = false;
   bool quiet = false;  // no progress bar

@@ -1,0 +1,90 @@
+#include "rollout_tracks.h"
+
+#include <algorithm>
+
+namespace poise {
+namespace {
+
+constexpr int kMinLength = 8, kMaxLength = 48;  // frames
+constexpr double kMaxDrift = 0.5;               // metres, root from the capture's
+
+}  // namespace
+
+RolloutTracks::RolloutTracks(const std::vector<DataClip>* clips, const FeatureLayout& layout,
+                             int tracks, unsigned seed)
+    : clips_(clips), layout_(layout), rng_(seed) {
+  long total = 0;
+  for (const DataClip& c : *clips_) cumulative_frames_.push_back(total += c.clip.frame_count());
+  tracks_.resize(total > 0 ? tracks : 0);
+  for (Track& t : tracks_) Restart(&t);
+}
+
+void RolloutTracks::Restart(Track* track) {
+  // A uniformly random frame of the data (so long clips get more tracks).
+  std::uniform_int_distribution<long> pick(0, cumulative_frames_.back() - 1);
+  const long sample = pick(rng_);
+  track->clip = static_cast<int>(
+      std::upper_bound(cumulative_frames_.begin(), cumulative_frames_.end(), sample) -
+      cumulative_frames_.begin());
+  const DataClip& c = (*clips_)[track->clip];
+  const int n = c.clip.frame_count();
+  track->frame = std::max(1, static_cast<int>(sample - (cumulative_frames_[track->clip] - n)));
+  track->left = std::uniform_int_distribution<int>(kMinLength, kMaxLength)(rng_);
+  const int h = layout_.history, p = layout_.pose_size();
+  track->history.resize(h);
+  for (int k = 0; k < h; ++k) {
+    const int f = std::max(0, track->frame - h + k);
+    Frame& frame = track->history[k];
+    frame.world_features.assign(c.world_features.begin() + static_cast<size_t>(f) * p,
+                                c.world_features.begin() + static_cast<size_t>(f + 1) * p);
+    frame.pose = c.clip.poses[f];
+  }
+}
+
+void RolloutTracks::WriteSamples(float* history, float* com, float* target) const {
+  const int h = layout_.history, p = layout_.pose_size(), o = layout_.output_size();
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    const DataClip& c = (*clips_)[t.clip];
+    const BodyFrame frame = BodyFrameOf(t.history.back().pose);
+    float* hi = history + i * h * p;
+    for (int k = 0; k < h; ++k) {
+      const Frame& f = t.history[k];
+      FeaturesInFrame(layout_, f.world_features.data(), f.pose.root_position,
+                      f.pose.local_rotations[kHips], frame, hi + k * p);
+    }
+    EncodeCom(layout_, c.com, t.frame, frame, com + i * layout_.com_size());
+    float* ti = target + i * o;
+    FeaturesInFrame(layout_, &c.world_features[static_cast<size_t>(t.frame) * p],
+                    c.clip.poses[t.frame].root_position, c.hips_world[t.frame], frame, ti);
+    if (layout_.has_contacts()) {
+      ti[p] = c.contacts[t.frame][0];
+      ti[p + 1] = c.contacts[t.frame][1];
+    }
+  }
+}
+
+void RolloutTracks::Advance(const float* outputs, int stride) {
+  const int p = layout_.pose_size();
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    Track& t = tracks_[i];
+    const DataClip& c = (*clips_)[t.clip];
+    const BodyFrame frame = BodyFrameOf(t.history.back().pose);
+    Frame next;
+    next.pose = DecodePose(layout_, outputs + i * stride, frame);
+    next.world_features.resize(p);
+    EncodePose(layout_, next.pose, BodyFrame{}, next.world_features.data());
+    const Eigen::Vector3d drift = next.pose.root_position - c.clip.poses[t.frame].root_position;
+    bool finite = next.pose.root_position.allFinite();
+    for (float v : next.world_features) finite = finite && std::isfinite(v);
+    ++t.frame;
+    if (!finite || --t.left <= 0 || t.frame >= c.clip.frame_count() || drift.norm() > kMaxDrift) {
+      Restart(&t);
+      continue;
+    }
+    t.history.erase(t.history.begin());
+    t.history.push_back(std::move(next));
+  }
+}
+
+}  // namespace poise
