@@ -53,7 +53,8 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_flag("--held-out-only", a->held_out_only, "evaluate only the model's validation clips");
   app->add_option("--json", a->json, "write every per-clip score as JSON");
   app->add_flag("--ablations", a->ablations,
-                "also run the model with foot locking and without the COM constraint");
+                "also run the model with foot locking, without the COM constraint, without "
+                "smoothing and with the constrained pose fed back");
   commands->push_back(
       {app, [a] {
          std::shared_ptr<const Model> model =
@@ -67,7 +68,12 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            methods.push_back(MakeModelMethod(model, methods[0]->name() + " +foot-lock", lock));
            GeneratorOptions raw;
            raw.com_correction = 0;
+           raw.smoothing_frames = 0;
            methods.push_back(MakeModelMethod(model, methods[0]->name() + " raw network", raw));
+           GeneratorOptions unsmoothed;
+           unsmoothed.smoothing_frames = 0;
+           methods.push_back(
+               MakeModelMethod(model, methods[0]->name() + " unsmoothed", unsmoothed));
            GeneratorOptions fed_back;
            fed_back.constrain_history = true;
            methods.push_back(
@@ -75,12 +81,13 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
          }
          if (!a->paper_model.empty()) {
            // The paper's network as published: no foot locking (it has no contacts),
-           // and with the same COM constraint as Poise, so the comparison is of the
-           // networks; its raw output is measured too.
+           // and with the same COM constraint and smoothing as Poise, so the
+           // comparison is of the networks; its raw output is measured too.
            auto paper = Model::Load(a->paper_model);
            methods.push_back(MakeModelMethod(paper, "paper"));
            GeneratorOptions raw;
            raw.com_correction = 0;
+           raw.smoothing_frames = 0;
            methods.push_back(MakeModelMethod(paper, "paper raw network", raw));
          }
          if (!a->baseline_data.empty()) {

@@ -16,6 +16,7 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
   struct Args {
     std::string com, output, model, seed, teacher, units = "cm";
     bool foot_locking = false;
+    double smoothing = GeneratorOptions().smoothing_frames;
   };
   auto a = std::make_shared<Args>();
   app->add_option("--com", a->com, "COM path: frame,x,y,z (30 fps, metres, Z up)")
@@ -32,12 +33,17 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::IsMember({"cm", "m"}));
   app->add_flag("--foot-locking", a->foot_locking,
                 "pin planted feet with leg IK (experimental: see docs/results.md)");
+  app->add_option("--smoothing", a->smoothing,
+                  "Gaussian smoothing of the result, in frames (default 1.5; 0: off; not with "
+                  "--teacher)")
+      ->check(CLI::Range(0.0, 30.0));
   commands->push_back({app, [a] {
                          const std::shared_ptr<const Model> model =
                              Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
                          const std::vector<Eigen::Vector3d> com = ReadComCsv(a->com);
                          GeneratorOptions options;
                          options.foot_locking = a->foot_locking;
+                         options.smoothing_frames = a->smoothing;
                          RigClip out;
                          out.skeleton = model->skeleton();
                          GeneratorStats stats;

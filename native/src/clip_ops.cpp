@@ -1,6 +1,7 @@
 #include "poise/clip_ops.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "poise/kinematics.h"
 
@@ -85,6 +86,46 @@ RigClip ConformToSkeleton(const RigClip& clip, const RigSkeleton& skeleton) {
     r.z() *= scale;
   }
   PutOnFloor(&out);
+  return out;
+}
+
+RigClip SmoothClip(const RigClip& clip, double sigma_frames) {
+  if (!(sigma_frames > 0) || clip.poses.size() < 3) return clip;
+  const int radius = std::max(1, static_cast<int>(std::ceil(3 * sigma_frames)));
+  std::vector<double> kernel(2 * radius + 1);
+  for (int k = -radius; k <= radius; ++k) {
+    kernel[k + radius] = std::exp(-0.5 * k * k / (sigma_frames * sigma_frames));
+  }
+  const int n = clip.frame_count();
+  RigClip out;
+  out.skeleton = clip.skeleton;
+  out.poses.resize(n);
+  for (int f = 0; f < n; ++f) {
+    const int lo = std::max(0, f - radius), hi = std::min(n - 1, f + radius);
+    // Symmetric weights at the ends too (the window shrinks to the nearer
+    // end), so that a linear path stays linear up to the last frame.
+    const int reach = std::min(f - lo, hi - f);
+    Eigen::Vector3d root = Eigen::Vector3d::Zero();
+    std::array<Eigen::Vector4d, kRigJointCount> sums;
+    for (auto& q : sums) q.setZero();
+    double total = 0;
+    for (int i = f - reach; i <= f + reach; ++i) {
+      const double w = kernel[i - f + radius];
+      total += w;
+      root += w * clip.poses[i].root_position;
+      for (int j = 0; j < kRigJointCount; ++j) {
+        Eigen::Vector4d q = clip.poses[i].local_rotations[j].coeffs();
+        if (q.dot(clip.poses[f].local_rotations[j].coeffs()) < 0) q = -q;
+        sums[j] += w * q;
+      }
+    }
+    out.poses[f].root_position = root / total;
+    for (int j = 0; j < kRigJointCount; ++j) {
+      Eigen::Quaterniond q;
+      q.coeffs() = sums[j].normalized();
+      out.poses[f].local_rotations[j] = q;
+    }
+  }
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include "poise/center_of_mass.h"
 #include "poise/kinematics.h"
+#include "poise/motion_metrics.h"
 
 namespace poise {
 namespace {
@@ -204,6 +205,52 @@ TEST(ConformToSkeleton, OwnSkeletonOnlyPutsTheClipOnTheFloor) {
 TEST(ConformToSkeleton, EmptyClipStaysEmpty) {
   RigClip clip;
   EXPECT_EQ(ConformToSkeleton(clip, DefaultRigSkeleton()).frame_count(), 0);
+}
+
+TEST(SmoothClip, ZeroSigmaAndLinearMotionAreKept) {
+  RigClip clip;
+  clip.skeleton = DefaultRigSkeleton();
+  const Eigen::Quaterniond bend(Eigen::AngleAxisd(0.7, V(1, 0, 0)));
+  for (int f = 0; f < 40; ++f) {
+    RigPose pose;
+    pose.root_position = {0.04 * f, -0.01 * f, 0.9};
+    pose.local_rotations[kLeftLeg] = bend;
+    clip.poses.push_back(pose);
+  }
+  const RigClip same = SmoothClip(clip, 0);
+  const RigClip smooth = SmoothClip(clip, 2.0);
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    EXPECT_EQ(same.poses[f].root_position, clip.poses[f].root_position);
+    EXPECT_LT((smooth.poses[f].root_position - clip.poses[f].root_position).norm(), 1e-12)
+        << "frame " << f;
+    EXPECT_LT(smooth.poses[f].local_rotations[kLeftLeg].angularDistance(bend), 1e-9);
+  }
+}
+
+// Frame-to-frame noise is what jerk measures (motion_metrics.h): smoothing
+// must cut it by far more than it moves the pose.
+TEST(SmoothClip, CutsTheJerkOfNoisyMotion) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  RigClip clip;
+  clip.skeleton = DefaultRigSkeleton();
+  for (int f = 0; f < 90; ++f) {
+    RigPose pose;
+    pose.root_position = {0.04 * f + noise(rng), noise(rng), 0.9 + noise(rng)};
+    for (int j = 1; j < kRigJointCount; ++j) {
+      pose.local_rotations[j] =
+          Eigen::AngleAxisd(0.3 * std::sin(0.2 * f) + 2 * noise(rng), V(1, 0, 0));
+    }
+    clip.poses.push_back(pose);
+  }
+  const RigClip smooth = SmoothClip(clip, 1.5);
+  EXPECT_LT(MeanJerk(smooth), 0.1 * MeanJerk(clip))
+      << "jerk " << MeanJerk(clip) << " -> " << MeanJerk(smooth);
+  double moved = 0;
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    moved += (smooth.poses[f].root_position - clip.poses[f].root_position).norm();
+  }
+  EXPECT_LT(moved / clip.frame_count(), 0.03) << "the root stays within the noise";
 }
 
 }  // namespace

@@ -35,6 +35,15 @@ double LegLength(const RigSkeleton& skeleton);
 // conforms a held-out clip to the model's skeleton before taking its COM.
 RigClip ConformToSkeleton(const RigClip& clip, const RigSkeleton& skeleton);
 
+// The clip low-pass filtered in time with a Gaussian of `sigma_frames`
+// (window +-3 sigma, truncated and renormalised at the ends): the root
+// position is averaged, each local rotation is the normalised weighted sum of
+// the window's quaternions (signs aligned with the centre frame's), which for
+// the small angles between neighbouring frames is the weighted rotation mean.
+// sigma_frames <= 0 returns the clip unchanged. A constant or a linearly
+// moving root is kept as it is away from the ends.
+RigClip SmoothClip(const RigClip& clip, double sigma_frames);
+
 // The clip reflected through the world's X = 0 plane, with left and right
 // joints swapped (x -> -x); a valid capture of the mirror-image motion.
 RigClip MirrorClip(const RigClip& clip);

@@ -5,6 +5,7 @@
 
 #include "model_impl.h"
 #include "poise/center_of_mass.h"
+#include "poise/clip_ops.h"
 #include "poise/kinematics.h"
 
 namespace poise {
@@ -17,6 +18,22 @@ bool IsFinite(const RigPose& pose) {
 }
 
 }  // namespace
+
+void ApplyComConstraint(const RigSkeleton& skeleton, const Eigen::Vector3d& com, double strength,
+                        RigPose* pose) {
+  // The network's pose need not have exactly the COM it was given; the root
+  // takes up the difference ...
+  const Eigen::Vector3d gap = com - CenterOfMass(skeleton, *pose);
+  if (gap.allFinite()) pose->root_position += strength * gap;
+  // ... but never through the floor: a COM lower than the pose can reach
+  // stays a COM error rather than feet below z = 0.
+  const RigGlobalPose g = ForwardKinematics(skeleton, *pose);
+  double lowest = 0;
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    lowest = std::min({lowest, g.joint_positions[foot].z(), g.tail_positions[foot].z()});
+  }
+  pose->root_position.z() -= lowest;
+}
 
 MotionGenerator::MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options)
     : model_(std::move(model)), options_(options) {
@@ -98,18 +115,7 @@ const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_pat
   if (layout.has_contacts()) contacts_ = {o[p], o[p + 1]};
   RigPose shown = predicted;
   if (options_.com_correction > 0) {
-    // The network cannot know the exact proportions behind the COM it is
-    // given; the root takes up the difference.
-    const Eigen::Vector3d gap = path.front() - CenterOfMass(model_->skeleton(), shown);
-    if (gap.allFinite()) shown.root_position += options_.com_correction * gap;
-    // ... but never through the floor: a COM lower than the predicted pose can
-    // reach stays a COM error rather than feet below z = 0.
-    const RigGlobalPose g = ForwardKinematics(model_->skeleton(), shown);
-    double lowest = 0;
-    for (int foot : {kLeftFoot, kRightFoot}) {
-      lowest = std::min({lowest, g.joint_positions[foot].z(), g.tail_positions[foot].z()});
-    }
-    shown.root_position.z() -= lowest;
+    ApplyComConstraint(model_->skeleton(), path.front(), options_.com_correction, &shown);
   }
   if (options_.foot_locking && layout.has_contacts()) {
     foot_lock_.Apply(model_->skeleton(), contacts_, &shown);
@@ -147,17 +153,29 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
   } else {
     generator.Reset(seed);
   }
-  std::vector<RigPose> out;
-  out.reserve(com_path.size());
+  RigClip out;
+  out.skeleton = model->skeleton();
+  out.poses.reserve(com_path.size());
+  std::vector<Eigen::Vector3d> followed;
+  followed.reserve(com_path.size());
   const int total = static_cast<int>(com_path.size());
   for (int f = 0; f < total; ++f) {
-    out.push_back(generator.Step(com_path, f));
+    out.poses.push_back(generator.Step(com_path, f));
+    followed.push_back(generator.com());
     if (progress && (f % 50 == 0 || f + 1 == total) && !progress(f + 1, total)) {
       throw std::runtime_error("cancelled");
     }
   }
   if (out_stats) *out_stats = generator.stats();
-  return out;
+  if (options.smoothing_frames > 0) {
+    out = SmoothClip(out, options.smoothing_frames);
+    if (options.com_correction > 0) {
+      for (int f = 0; f < total; ++f) {
+        ApplyComConstraint(out.skeleton, followed[f], options.com_correction, &out.poses[f]);
+      }
+    }
+  }
+  return out.poses;
 }
 
 }  // namespace poise

@@ -45,7 +45,19 @@ struct GeneratorOptions {
   // locking. The root is never pushed so low that a foot goes below the floor
   // (z = 0): a COM lower than the predicted pose can reach stays a COM error.
   double com_correction = 1.0;
+  // GenerateMotion only (a whole path is known): after generation the motion
+  // is low-pass filtered in time (clip_ops.h SmoothClip, Gaussian of this
+  // many frames; 0: off) and the COM constraint is applied again, which takes
+  // out the frame-to-frame jitter of per-frame predictions (measured as jerk)
+  // at the cost of a little detail. The network's history is not filtered.
+  double smoothing_frames = 1.5;
 };
+
+// The COM constraint (GeneratorOptions::com_correction): moves the root by
+// `strength` times the gap between `com` and the pose's COM, then lifts it
+// back if a foot point went below the floor (z = 0).
+void ApplyComConstraint(const RigSkeleton& skeleton, const Eigen::Vector3d& com, double strength,
+                        RigPose* pose);
 
 struct GeneratorStats {
   int frames = 0;
@@ -71,6 +83,9 @@ class MotionGenerator {
 
   // The last pose returned by Step() (with the constraints applied).
   const RigPose& pose() const;
+  // The COM the last Step() followed (after clamping jumps and non-finite
+  // samples).
+  const Eigen::Vector3d& com() const { return com_history_.back(); }
   // What the network reads: its own last H predictions (see
   // GeneratorOptions::constrain_history), or the poses given to Reset().
   const std::vector<RigPose>& history() const { return history_; }
@@ -92,7 +107,8 @@ class MotionGenerator {
 };
 
 // Generates one pose per COM sample. `seed` (may be empty) is the starting
-// history; without it the motion starts standing under com_path[0].
+// history; without it the motion starts standing under com_path[0]. Applies
+// GeneratorOptions::smoothing_frames.
 // `progress(done, total)` is called now and then; returning false cancels
 // (the function then throws std::runtime_error("cancelled")).
 std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
