@@ -166,12 +166,21 @@ def main():
     result = core.bake(context, armature=armature, model_path=model)
     scene = context.scene
     frames = np.arange(scene.frame_start, scene.frame_end + 1, dtype=float)
+    # How far the crouch is followed: the COM's drop from the standing second
+    # to the last 0.8 s, asked (the empty) and reached (the baked armature).
+    seconds = (frames - frames[0]) / args.fps
+    standing = (seconds > demo_scene.FIRST_WALK_END + 0.4) & (seconds < demo_scene.STOP_END)
+    low = seconds > demo_scene.DURATION - 0.8
+    drop = {name: 100 * (result[name][standing, 2].mean() - result[name][low, 2].mean())
+            for name in ("target", "com")}
     summary = {
         "frames": result["frames"], "fps": args.fps,
         "bake_seconds": round(result["seconds"], 3),
         "com_error_mean_cm": round(result["com_error_mean_cm"], 3),
         "com_error_max_cm": round(result["com_error_max_cm"], 3),
         "foot_skate_cm_s": round(result["foot_skate_cm_s"], 2),
+        "crouch_asked_cm": round(drop["target"], 2),
+        "crouch_followed_cm": round(drop["com"], 2),
         "clamped_com_frames": result["clamped_com_frames"],
         "non_finite_frames": result["non_finite_frames"],
         "model": model, "frame_range": [int(frames[0]), int(frames[-1])],

@@ -261,6 +261,7 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
         "action": action, "previous_action": previous, "frames": count,
         "seconds": seconds, "com_error_mean_cm": com_mean, "com_error_max_cm": com_max,
         "foot_skate_cm_s": skate, "frames_30fps": count30,
+        "com": com, "target": target,  # (N, 3) world, metres, at the scene frames
         "clamped_com_frames": result["clamped_com_frames"],
         "non_finite_frames": result["non_finite_frames"],
     }

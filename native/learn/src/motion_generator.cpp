@@ -7,6 +7,7 @@
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "poise/kinematics.h"
+#include "poise/leg_ik.h"
 
 namespace poise {
 namespace {
@@ -19,20 +20,63 @@ bool IsFinite(const RigPose& pose) {
 
 }  // namespace
 
+namespace {
+
+// How far a leg may fold: the hip stays at least this fraction of the leg's
+// length (thigh + shin) away from the ankle, about a deep crouch.
+constexpr double kMinHipToAnkle = 0.45;
+
+double LowestPoint(const RigGlobalPose& g, int foot) {
+  return std::min(g.joint_positions[foot].z(), g.tail_positions[foot].z());
+}
+
+// Lifts each foot that is below the floor onto it by bending its leg, first
+// raising the root where a leg would have to fold further than it can.
+void PlantFeet(const RigSkeleton& skeleton, RigPose* pose) {
+  RigGlobalPose g = ForwardKinematics(skeleton, *pose);
+  double raise = 0;
+  for (int upleg : {kLeftUpLeg, kRightUpLeg}) {
+    const double depth = LowestPoint(g, upleg + 2);
+    if (depth >= 0) continue;
+    const Eigen::Vector3d hip = g.joint_positions[upleg];
+    const Eigen::Vector3d ankle = g.joint_positions[upleg + 2] - Eigen::Vector3d(0, 0, depth);
+    const double reach =
+        kMinHipToAnkle * (skeleton.BoneLength(upleg) + skeleton.BoneLength(upleg + 1));
+    const double across = std::hypot(hip.x() - ankle.x(), hip.y() - ankle.y());
+    const double above = std::sqrt(std::max(0.0, reach * reach - across * across));
+    raise = std::max(raise, above - (hip.z() - ankle.z()));
+  }
+  if (raise > 0) {
+    pose->root_position.z() += raise;
+    ForwardKinematics(skeleton, *pose, &g);
+  }
+  for (int upleg : {kLeftUpLeg, kRightUpLeg}) {
+    const double depth = LowestPoint(g, upleg + 2);
+    if (depth >= 0) continue;
+    SolveLegIk(skeleton, upleg, g.joint_positions[upleg + 2] - Eigen::Vector3d(0, 0, depth), pose);
+  }
+}
+
+}  // namespace
+
 void ApplyComConstraint(const RigSkeleton& skeleton, const Eigen::Vector3d& com, double strength,
                         RigPose* pose) {
-  // The network's pose need not have exactly the COM it was given; the root
-  // takes up the difference ...
-  const Eigen::Vector3d gap = com - CenterOfMass(skeleton, *pose);
-  if (gap.allFinite()) pose->root_position += strength * gap;
-  // ... but never through the floor: a COM lower than the pose can reach
-  // stays a COM error rather than feet below z = 0.
-  const RigGlobalPose g = ForwardKinematics(skeleton, *pose);
-  double lowest = 0;
-  for (int foot : {kLeftFoot, kRightFoot}) {
-    lowest = std::min({lowest, g.joint_positions[foot].z(), g.tail_positions[foot].z()});
+  const Eigen::Vector3d start = CenterOfMass(skeleton, *pose);
+  const Eigen::Vector3d target = start + strength * (com - start);
+  if (!target.allFinite()) return;
+  // The root takes up the gap; the legs bend to keep the feet out of the
+  // floor, which moves their share of the COM, so the two alternate a few
+  // times (each round leaves about a third of the previous gap).
+  for (int round = 0; round < 4; ++round) {
+    const Eigen::Vector3d gap = target - CenterOfMass(skeleton, *pose);
+    if (gap.norm() < 1e-4) break;
+    pose->root_position += gap;
+    PlantFeet(skeleton, pose);
   }
-  pose->root_position.z() -= lowest;
+  // Whatever the legs could not fold away lifts the root: a COM lower than
+  // the body can reach stays a COM error rather than feet below z = 0.
+  const RigGlobalPose g = ForwardKinematics(skeleton, *pose);
+  pose->root_position.z() -= std::min({0.0, LowestPoint(g, kLeftFoot), LowestPoint(g, kRightFoot)});
 }
 
 MotionGenerator::MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options)

@@ -65,7 +65,7 @@ Recipe RecipeFor(const FeatureLayout& layout) {
     r.position_weight = 0.1;
     r.com_weight = 1.0;
     r.rollout_from_epoch = -2;  // set from the epoch count: the second half
-    r.rollout_fraction = 0.5;
+    r.rollout_fraction = 0.35;
   }
   return r;
 }

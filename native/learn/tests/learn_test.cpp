@@ -373,6 +373,62 @@ TEST(RolloutTracks, WithPerfectPredictionsTheSamplesAreTheCapturedOnes) {
   }
 }
 
+// A rest pose of the default rig standing on the floor.
+RigPose StandingOnTheFloor(const RigSkeleton& skeleton) {
+  RigPose pose;
+  pose.root_position = {0.2, -0.1, 1.0};
+  const RigGlobalPose g = ForwardKinematics(skeleton, pose);
+  double lowest = INFINITY;
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    lowest = std::min({lowest, g.joint_positions[foot].z(), g.tail_positions[foot].z()});
+  }
+  pose.root_position.z() -= lowest;
+  return pose;
+}
+
+TEST(ComConstraint, ALowerComBendsTheLegsAndKeepsTheFeetOnTheFloor) {
+  const RigSkeleton skeleton = DefaultRigSkeleton();
+  const RigPose standing = StandingOnTheFloor(skeleton);
+  const RigGlobalPose before = ForwardKinematics(skeleton, standing);
+  const Eigen::Vector3d target = CenterOfMass(skeleton, standing) - Eigen::Vector3d(0, 0, 0.12);
+  RigPose pose = standing;
+  ApplyComConstraint(skeleton, target, 1.0, &pose);
+  const RigGlobalPose after = ForwardKinematics(skeleton, pose);
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    EXPECT_GE(std::min(after.joint_positions[foot].z(), after.tail_positions[foot].z()), -1e-9);
+    // Bending the knees forward moves the COM forward, so the root (and the
+    // feet with it) shifts back; the feet move only with the root, and only
+    // across the floor.
+    const Eigen::Vector3d moved = after.joint_positions[foot] - before.joint_positions[foot];
+    const Eigen::Vector3d root_moved = pose.root_position - standing.root_position;
+    EXPECT_NEAR(moved.z(), 0.0, 1e-3) << "the ankles stay at their height";
+    EXPECT_LT((moved.head<2>() - root_moved.head<2>()).norm(), 1e-3);
+    EXPECT_LT(moved.head<2>().norm(), 0.05);
+    EXPECT_GT(pose.local_rotations[foot - 1].angularDistance(Eigen::Quaterniond::Identity()), 0.3)
+        << "the knees bend";
+  }
+  // The legs' own mass moves with them, so the COM is close, not exact.
+  EXPECT_LT((CenterOfMass(skeleton, pose) - target).norm(), 0.02);
+  EXPECT_NEAR(pose.root_position.z(), standing.root_position.z() - 0.12, 0.03);
+}
+
+TEST(ComConstraint, AHigherComMovesTheRootExactlyAndAnUnreachableOneStopsAtTheFloor) {
+  const RigSkeleton skeleton = DefaultRigSkeleton();
+  const RigPose standing = StandingOnTheFloor(skeleton);
+  const Eigen::Vector3d com = CenterOfMass(skeleton, standing);
+  RigPose up = standing;
+  ApplyComConstraint(skeleton, com + Eigen::Vector3d(0.05, 0, 0.2), 1.0, &up);
+  EXPECT_LT((CenterOfMass(skeleton, up) - (com + Eigen::Vector3d(0.05, 0, 0.2))).norm(), 1e-12);
+  RigPose low = standing;
+  ApplyComConstraint(skeleton, com - Eigen::Vector3d(0, 0, 2.0), 1.0, &low);
+  const RigGlobalPose g = ForwardKinematics(skeleton, low);
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    EXPECT_GE(std::min(g.joint_positions[foot].z(), g.tail_positions[foot].z()), -1e-9);
+  }
+  EXPECT_GT(low.root_position.z(), 0.0) << "the root stays above the floor";
+  EXPECT_TRUE(low.root_position.allFinite());
+}
+
 // Options for a tiny training run on the committed fixtures (seconds).
 TrainingOptions TinyTraining(const std::string& name, int epochs) {
   TrainingOptions options;

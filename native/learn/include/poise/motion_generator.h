@@ -42,8 +42,8 @@ struct GeneratorOptions {
   // Fraction of the gap between the generated pose's COM and the requested
   // COM closed by moving the root (1: the COM path is a hard constraint, as an
   // animator expects; 0: the network's raw output). Applied before foot
-  // locking. The root is never pushed so low that a foot goes below the floor
-  // (z = 0): a COM lower than the predicted pose can reach stays a COM error.
+  // locking. Feet never end below the floor (z = 0): a foot pushed below it
+  // is lifted by bending its leg (ApplyComConstraint).
   double com_correction = 1.0;
   // GenerateMotion only (a whole path is known): after generation the motion
   // is low-pass filtered in time (clip_ops.h SmoothClip, Gaussian of this
@@ -54,8 +54,12 @@ struct GeneratorOptions {
 };
 
 // The COM constraint (GeneratorOptions::com_correction): moves the root by
-// `strength` times the gap between `com` and the pose's COM, then lifts it
-// back if a foot point went below the floor (z = 0).
+// `strength` times the gap between `com` and the pose's COM; a foot that is
+// then below the floor (z = 0) is lifted onto it by bending its leg (two-bone
+// IK, foot rotation kept), never folding a leg so far that the hip comes
+// closer than 45% of the leg's length to the ankle; root and legs alternate a
+// few times since bending moves the legs' share of the COM. What the legs
+// cannot take lifts the root: the feet never end below the floor.
 void ApplyComConstraint(const RigSkeleton& skeleton, const Eigen::Vector3d& com, double strength,
                         RigPose* pose);
 
