@@ -7,6 +7,10 @@
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "report_format.h"
+#ifdef POISE_WITH_TORCH
+#include "default_model.h"
+#include "poise/model.h"
+#endif
 
 namespace poise::cli {
 
@@ -15,7 +19,7 @@ void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
                                       "Write the rig's centre of mass per frame (30 fps) as CSV: "
                                       "frame,x,y,z in metres, Blender axes (Z up), floor at z = 0");
   struct Args {
-    std::string input, output;
+    std::string input, output, model_body;
     SourceOptions source;
   };
   auto args = std::make_shared<Args>();
@@ -24,29 +28,40 @@ void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::ExistingFile);
   app->add_option("-o,--output", args->output, "CSV file to write")->required();
   args->source.AddTo(app);
-  commands->push_back({app, [args] {
-                         RetargetResult result =
-                             LoadRigClip(args->input, args->source.ToRetargetOptions());
-                         // Poise's floor is z = 0: the clip stands on it (its 5th-percentile
-                         // lowest foot point), as it does for training and in Blender.
-                         const double floor = FloorHeight(result.clip);
-                         PutOnFloor(&result.clip);
-                         const auto track = CenterOfMassTrack(result.clip);
-                         std::unique_ptr<FILE, int (*)(FILE*)> out(
-                             std::fopen(args->output.c_str(), "w"), std::fclose);
-                         if (!out)
-                           throw std::runtime_error(args->output + ": cannot open for writing");
-                         std::fprintf(out.get(), "frame,x,y,z\n");
-                         for (size_t f = 0; f < track.size(); ++f) {
-                           std::fprintf(out.get(), "%zu,%.6f,%.6f,%.6f\n", f, track[f].x(),
-                                        track[f].y(), track[f].z());
-                         }
-                         if (std::ferror(out.get()))
-                           throw std::runtime_error(args->output + ": write failed");
-                         std::cerr << "wrote " << args->output << " (" << track.size()
-                                   << " frames at 30 fps; clip moved " << -floor
-                                   << " m vertically to stand on z = 0)\n";
-                       }});
+#ifdef POISE_WITH_TORCH
+  app->add_option("--model-body", args->model_body,
+                  "conform the clip to this model's body first (the skeleton `poise generate` "
+                  "animates; 'default': the shipped model), so that the COM is one that body can "
+                  "follow exactly");
+#endif
+  commands->push_back(
+      {app, [args] {
+         RetargetResult result = LoadRigClip(args->input, args->source.ToRetargetOptions());
+#ifdef POISE_WITH_TORCH
+         if (!args->model_body.empty()) {
+           const auto model =
+               Model::Load(args->model_body == "default" ? DefaultModelPath() : args->model_body);
+           result.clip = ConformToSkeleton(result.clip, model->skeleton());
+         }
+#endif
+         // Poise's floor is z = 0: the clip stands on it (its 5th-percentile
+         // lowest foot point), as it does for training and in Blender.
+         const double floor = FloorHeight(result.clip);
+         PutOnFloor(&result.clip);
+         const auto track = CenterOfMassTrack(result.clip);
+         std::unique_ptr<FILE, int (*)(FILE*)> out(std::fopen(args->output.c_str(), "w"),
+                                                   std::fclose);
+         if (!out) throw std::runtime_error(args->output + ": cannot open for writing");
+         std::fprintf(out.get(), "frame,x,y,z\n");
+         for (size_t f = 0; f < track.size(); ++f) {
+           std::fprintf(out.get(), "%zu,%.6f,%.6f,%.6f\n", f, track[f].x(), track[f].y(),
+                        track[f].z());
+         }
+         if (std::ferror(out.get())) throw std::runtime_error(args->output + ": write failed");
+         std::cerr << "wrote " << args->output << " (" << track.size()
+                   << " frames at 30 fps; clip moved " << -floor
+                   << " m vertically to stand on z = 0)\n";
+       }});
 }
 
 }  // namespace poise::cli

@@ -49,5 +49,15 @@ expect 0 "retarget a fixture" -- "$poise" retarget "$fixtures/mocap/69_01_1_60f.
 expect 0 "com of the rig clip" -- "$poise" com "$scratch/rig.bvh" -o "$scratch/com.csv"
 [[ $(head -1 "$scratch/com.csv") == "frame,x,y,z" ]] || { echo "FAIL: COM header"; failures=$((failures + 1)); }
 
+expect 1 "--model-body that is not a model" -- "$poise" com "$scratch/rig.bvh" -o "$scratch/c.csv" --model-body "$scratch/model.pmdl"
+# COM of a capture on the model's body: another body, so another COM height; generation from it runs.
+expect 0 "com on the capture's body" -- "$poise" com "$fixtures/mocap/69_01_1_60f.bvh" -o "$scratch/own.csv"
+expect 0 "com on the model's body" -- "$poise" com "$fixtures/mocap/69_01_1_60f.bvh" -o "$scratch/body.csv" --model-body default
+own_z=$(sed -n 2p "$scratch/own.csv" | cut -d, -f4)
+body_z=$(sed -n 2p "$scratch/body.csv" | cut -d, -f4)
+awk -v a="$own_z" -v b="$body_z" 'BEGIN { d = a - b; exit !(d > 0.005 || d < -0.005) }' ||
+  { echo "FAIL: --model-body left the COM height at $own_z ($body_z)"; failures=$((failures + 1)); }
+expect 0 "generate from it" -- "$poise" generate --com "$scratch/body.csv" -o "$scratch/body.bvh"
+
 echo "$failures failure(s)"
 [[ "$failures" -eq 0 ]]
