@@ -37,49 +37,43 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
                   "Gaussian smoothing of the result, in frames (default 1.5; 0: off; not with "
                   "--teacher)")
       ->check(CLI::Range(0.0, 30.0));
-  commands->push_back({app, [a] {
-                         const std::shared_ptr<const Model> model =
-                             Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
-                         const std::vector<Eigen::Vector3d> com = ReadComCsv(a->com);
-                         GeneratorOptions options;
-                         options.foot_locking = a->foot_locking;
-                         options.smoothing_frames = a->smoothing;
-                         RigClip out;
-                         out.skeleton = model->skeleton();
-                         GeneratorStats stats;
-                         if (!a->teacher.empty()) {
-                           // On the model's body, as the data set was (clip_ops.h).
-                           const RigClip truth = ConformToSkeleton(
-                               WithoutTwist(LoadRigClip(a->teacher).clip), model->skeleton());
-                           MotionGenerator generator(model, options);
-                           for (int f = 0; f < static_cast<int>(com.size()); ++f) {
-                             const int last = std::min(f, truth.frame_count());
-                             std::vector<RigPose> history(truth.poses.begin(),
-                                                          truth.poses.begin() + std::max(1, last));
-                             generator.Reset(history);
-                             out.poses.push_back(generator.Step(com, f));
-                           }
-                           stats = generator.stats();
-                         } else {
-                           std::vector<RigPose> seed;
-                           if (!a->seed.empty()) {
-                             const RigClip seed_clip = ConformToSkeleton(
-                                 WithoutTwist(LoadRigClip(a->seed).clip), model->skeleton());
-                             const int h = std::min(model->history(), seed_clip.frame_count());
-                             seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
-                           }
-                           out.poses = GenerateMotion(model, com, seed, options, {}, &stats);
-                         }
-                         WriteBvh(RigClipToBvh(out, *ParseLengthUnit(a->units)), a->output);
-                         double mean = 0, max = 0;
-                         ComTrackingError(out, com, &mean, &max);
-                         std::cerr << "wrote " << a->output << ": " << out.frame_count()
-                                   << " frames; COM tracking mean " << mean * 100 << " cm, max "
-                                   << max * 100 << " cm; foot skating " << FootSkatingCmPerS(out)
-                                   << " cm/s; " << stats.clamped_com_frames
-                                   << " COM jumps clamped, " << stats.non_finite_frames
-                                   << " non-finite predictions replaced\n";
-                       }});
+  commands->push_back(
+      {app, [a] {
+         const std::shared_ptr<const Model> model =
+             Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
+         const std::vector<Eigen::Vector3d> com = ReadComCsv(a->com);
+         GeneratorOptions options;
+         options.foot_locking = a->foot_locking;
+         options.smoothing_frames = a->smoothing;
+         RigClip out;
+         out.skeleton = model->skeleton();
+         GeneratorStats stats;
+         // A --teacher or --seed clip, twist-free and on the model's
+         // body, as the data set reads clips (clip_ops.h).
+         const auto on_model_body = [&model](const std::string& path) {
+           return ConformToSkeleton(WithoutTwist(LoadRigClip(path).clip), model->skeleton());
+         };
+         if (!a->teacher.empty()) {
+           out.poses =
+               GenerateTeacherForced(model, com, on_model_body(a->teacher).poses, options, &stats);
+         } else {
+           std::vector<RigPose> seed;
+           if (!a->seed.empty()) {
+             const RigClip seed_clip = on_model_body(a->seed);
+             const int h = std::min(model->history(), seed_clip.frame_count());
+             seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
+           }
+           out.poses = GenerateMotion(model, com, seed, options, {}, &stats);
+         }
+         WriteBvh(RigClipToBvh(out, *ParseLengthUnit(a->units)), a->output);
+         double mean = 0, max = 0;
+         ComTrackingError(out, com, &mean, &max);
+         std::cerr << "wrote " << a->output << ": " << out.frame_count()
+                   << " frames; COM tracking mean " << mean * 100 << " cm, max " << max * 100
+                   << " cm; foot skating " << FootSkatingCmPerS(out) << " cm/s; "
+                   << stats.clamped_com_frames << " COM jumps clamped, " << stats.non_finite_frames
+                   << " non-finite predictions replaced\n";
+       }});
 }
 
 }  // namespace poise::cli

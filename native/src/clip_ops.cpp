@@ -15,7 +15,7 @@ std::vector<double> LowestFootHeights(const RigClip& clip) {
     ForwardKinematics(clip.skeleton, pose, &g);
     double low = INFINITY;
     for (int foot : {kLeftFoot, kRightFoot}) {
-      low = std::min({low, g.joint_positions[foot].z(), g.tail_positions[foot].z()});
+      low = std::min(low, LowestFootPointHeight(g, foot));
     }
     heights.push_back(low);
   }
@@ -129,22 +129,31 @@ RigClip SmoothClip(const RigClip& clip, double sigma_frames) {
   return out;
 }
 
+namespace {
+
+Eigen::Vector3d MirrorVector(const Eigen::Vector3d& v) { return {-v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+RigSkeleton MirrorSkeleton(const RigSkeleton& skeleton) {
+  RigSkeleton out;
+  for (int j = 0; j < kRigJointCount; ++j) {
+    out.offsets[RigMirror(j)] = MirrorVector(skeleton.offsets[j]);
+    out.end_offsets[RigMirror(j)] = MirrorVector(skeleton.end_offsets[j]);
+  }
+  return out;
+}
+
 RigClip MirrorClip(const RigClip& clip) {
-  auto mirror_vector = [](const Eigen::Vector3d& v) {
-    return Eigen::Vector3d(-v.x(), v.y(), v.z());
-  };
   // Reflection x -> -x maps a rotation (w, x, y, z) to (w, x, -y, -z).
   auto mirror_rotation = [](const Eigen::Quaterniond& q) {
     return Eigen::Quaterniond(q.w(), q.x(), -q.y(), -q.z());
   };
   RigClip out;
-  for (int j = 0; j < kRigJointCount; ++j) {
-    out.skeleton.offsets[RigMirror(j)] = mirror_vector(clip.skeleton.offsets[j]);
-    out.skeleton.end_offsets[RigMirror(j)] = mirror_vector(clip.skeleton.end_offsets[j]);
-  }
+  out.skeleton = MirrorSkeleton(clip.skeleton);
   out.poses.resize(clip.poses.size());
   for (size_t f = 0; f < clip.poses.size(); ++f) {
-    out.poses[f].root_position = mirror_vector(clip.poses[f].root_position);
+    out.poses[f].root_position = MirrorVector(clip.poses[f].root_position);
     for (int j = 0; j < kRigJointCount; ++j) {
       out.poses[f].local_rotations[RigMirror(j)] =
           mirror_rotation(clip.poses[f].local_rotations[j]);

@@ -1,5 +1,7 @@
 #include "poise/kinematics.h"
 
+#include <algorithm>
+
 namespace poise {
 
 void ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose, RigGlobalPose* out) {
@@ -48,6 +50,10 @@ RigGlobalPose ForwardKinematicsRecursive(const RigSkeleton& skeleton, const RigP
   RigGlobalPose out;
   Visit(skeleton, pose, kHips, Eigen::Quaterniond::Identity(), pose.root_position, &out);
   return out;
+}
+
+double LowestFootPointHeight(const RigGlobalPose& pose, int foot) {
+  return std::min(pose.joint_positions[foot].z(), pose.tail_positions[foot].z());
 }
 
 }  // namespace poise

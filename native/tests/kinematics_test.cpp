@@ -146,5 +146,29 @@ TEST(ForwardKinematics, RotatingTheRootRotatesTheWholeBodyAboutTheHips) {
   }
 }
 
+TEST(LowestFootPointHeight, IsTheAnkleOrTheToeTipWhicheverIsLower) {
+  const RigSkeleton s = DefaultRigSkeleton();
+  RigPose pose;
+  pose.root_position = {0, 0, 1};
+  // Pitching the foot about X one way lifts the toe tip above the ankle, the
+  // other way drops it below: each case must return its own lower point.
+  int toe_lower = 0, ankle_lower = 0;
+  for (double pitch : {-0.6, 0.6}) {
+    pose.local_rotations[kRightFoot] = Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
+    const RigGlobalPose g = ForwardKinematics(s, pose);
+    const double toe = g.tail_positions[kRightFoot].z(), ankle = g.joint_positions[kRightFoot].z();
+    ASSERT_GT(std::abs(toe - ankle), 0.02) << "pitch " << pitch;
+    if (toe < ankle) {
+      ++toe_lower;
+      EXPECT_EQ(LowestFootPointHeight(g, kRightFoot), toe) << "pitch " << pitch;
+    } else {
+      ++ankle_lower;
+      EXPECT_EQ(LowestFootPointHeight(g, kRightFoot), ankle) << "pitch " << pitch;
+    }
+  }
+  EXPECT_EQ(toe_lower, 1);
+  EXPECT_EQ(ankle_lower, 1);
+}
+
 }  // namespace
 }  // namespace poise

@@ -47,5 +47,7 @@ RigClip SmoothClip(const RigClip& clip, double sigma_frames);
 // The clip reflected through the world's X = 0 plane, with left and right
 // joints swapped (x -> -x); a valid capture of the mirror-image motion.
 RigClip MirrorClip(const RigClip& clip);
+// The skeleton of MirrorClip: offsets reflected, left and right swapped.
+RigSkeleton MirrorSkeleton(const RigSkeleton& skeleton);
 
 }  // namespace poise

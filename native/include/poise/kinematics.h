@@ -27,6 +27,10 @@ struct RigGlobalPose {
 void ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose, RigGlobalPose* out);
 RigGlobalPose ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose);
 
+// Height above z = 0 of the lowest point of a foot (kLeftFoot or kRightFoot):
+// the lower of its joint (the ankle) and its tail (the toe tip).
+double LowestFootPointHeight(const RigGlobalPose& pose, int foot);
+
 // Same result, computed by recursion over the children of each joint.
 RigGlobalPose ForwardKinematicsRecursive(const RigSkeleton& skeleton, const RigPose& pose);
 

@@ -123,13 +123,11 @@ RigSkeleton MeanSkeleton(const std::vector<RigSkeleton>& skeletons) {
   for (auto& o : mean.end_offsets) o.setZero();
   if (skeletons.empty()) return DefaultRigSkeleton();
   const double w = 0.5 / skeletons.size();
-  const auto mirror = [](const Eigen::Vector3d& v) {
-    return Eigen::Vector3d(-v.x(), v.y(), v.z());
-  };
   for (const RigSkeleton& s : skeletons) {
+    const RigSkeleton m = MirrorSkeleton(s);
     for (int j = 0; j < kRigJointCount; ++j) {
-      mean.offsets[j] += w * (s.offsets[j] + mirror(s.offsets[RigMirror(j)]));
-      mean.end_offsets[j] += w * (s.end_offsets[j] + mirror(s.end_offsets[RigMirror(j)]));
+      mean.offsets[j] += w * (s.offsets[j] + m.offsets[j]);
+      mean.end_offsets[j] += w * (s.end_offsets[j] + m.end_offsets[j]);
     }
   }
   return mean;

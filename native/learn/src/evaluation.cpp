@@ -30,15 +30,7 @@ class ModelMethod : public Method {
     GeneratorStats stats;
     std::vector<RigPose> out;
     if (teacher) {
-      MotionGenerator generator(model_, options_);
-      const int h = model_->history();
-      for (int f = 0; f < static_cast<int>(com.size()); ++f) {
-        const int begin = std::max(0, f - h), end = std::max(1, f);
-        generator.Reset(
-            std::vector<RigPose>(truth.poses.begin() + begin, truth.poses.begin() + end));
-        out.push_back(generator.Step(com, f));
-      }
-      stats = generator.stats();
+      out = GenerateTeacherForced(model_, com, truth.poses, options_, &stats);
     } else {
       out = GenerateMotion(model_, com, {truth.poses.front()}, options_, {}, &stats);
     }

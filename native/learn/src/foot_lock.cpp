@@ -23,7 +23,7 @@ void FootLock::Apply(const RigSkeleton& skeleton, const Eigen::Vector2d& contact
     const bool overstretched = f.locked && (f.ankle - g.joint_positions[upleg]).norm() > reach;
     // The model's contact output alone is not trusted: a foot also has to be
     // near the floor (its lowest point within kPlantHeight) to be planted.
-    const double lowest = std::min(g.joint_positions[foot].z(), g.tail_positions[foot].z());
+    const double lowest = LowestFootPointHeight(g, foot);
     if (!f.locked && contacts[side] > on_ && lowest < kPlantHeight) {
       f.locked = true;
       f.ankle = g.joint_positions[foot];

@@ -26,17 +26,13 @@ namespace {
 // length (thigh + shin) away from the ankle, about a deep crouch.
 constexpr double kMinHipToAnkle = 0.45;
 
-double LowestPoint(const RigGlobalPose& g, int foot) {
-  return std::min(g.joint_positions[foot].z(), g.tail_positions[foot].z());
-}
-
 // Lifts each foot that is below the floor onto it by bending its leg, first
 // raising the root where a leg would have to fold further than it can.
 void PlantFeet(const RigSkeleton& skeleton, RigPose* pose) {
   RigGlobalPose g = ForwardKinematics(skeleton, *pose);
   double raise = 0;
   for (int upleg : {kLeftUpLeg, kRightUpLeg}) {
-    const double depth = LowestPoint(g, upleg + 2);
+    const double depth = LowestFootPointHeight(g, upleg + 2);
     if (depth >= 0) continue;
     const Eigen::Vector3d hip = g.joint_positions[upleg];
     const Eigen::Vector3d ankle = g.joint_positions[upleg + 2] - Eigen::Vector3d(0, 0, depth);
@@ -51,7 +47,7 @@ void PlantFeet(const RigSkeleton& skeleton, RigPose* pose) {
     ForwardKinematics(skeleton, *pose, &g);
   }
   for (int upleg : {kLeftUpLeg, kRightUpLeg}) {
-    const double depth = LowestPoint(g, upleg + 2);
+    const double depth = LowestFootPointHeight(g, upleg + 2);
     if (depth >= 0) continue;
     SolveLegIk(skeleton, upleg, g.joint_positions[upleg + 2] - Eigen::Vector3d(0, 0, depth), pose);
   }
@@ -76,7 +72,8 @@ void ApplyComConstraint(const RigSkeleton& skeleton, const Eigen::Vector3d& com,
   // Whatever the legs could not fold away lifts the root: a COM lower than
   // the body can reach stays a COM error rather than feet below z = 0.
   const RigGlobalPose g = ForwardKinematics(skeleton, *pose);
-  pose->root_position.z() -= std::min({0.0, LowestPoint(g, kLeftFoot), LowestPoint(g, kRightFoot)});
+  pose->root_position.z() -=
+      std::min({0.0, LowestFootPointHeight(g, kLeftFoot), LowestFootPointHeight(g, kRightFoot)});
 }
 
 MotionGenerator::MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options)
@@ -220,6 +217,25 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
     }
   }
   return out.poses;
+}
+
+std::vector<RigPose> GenerateTeacherForced(std::shared_ptr<const Model> model,
+                                           const std::vector<Eigen::Vector3d>& com_path,
+                                           const std::vector<RigPose>& truth,
+                                           const GeneratorOptions& options,
+                                           GeneratorStats* out_stats) {
+  if (truth.empty()) throw std::invalid_argument("teacher forcing needs at least one true pose");
+  MotionGenerator generator(model, options);
+  const int h = model->history(), n = static_cast<int>(truth.size());
+  std::vector<RigPose> out;
+  out.reserve(com_path.size());
+  for (int f = 0; f < static_cast<int>(com_path.size()); ++f) {
+    const int end = std::max(1, std::min(f, n)), begin = std::max(0, end - h);
+    generator.Reset(std::vector<RigPose>(truth.begin() + begin, truth.begin() + end));
+    out.push_back(generator.Step(com_path, f));
+  }
+  if (out_stats) *out_stats = generator.stats();
+  return out;
 }
 
 }  // namespace poise

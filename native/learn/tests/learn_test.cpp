@@ -380,7 +380,7 @@ RigPose StandingOnTheFloor(const RigSkeleton& skeleton) {
   const RigGlobalPose g = ForwardKinematics(skeleton, pose);
   double lowest = INFINITY;
   for (int foot : {kLeftFoot, kRightFoot}) {
-    lowest = std::min({lowest, g.joint_positions[foot].z(), g.tail_positions[foot].z()});
+    lowest = std::min(lowest, LowestFootPointHeight(g, foot));
   }
   pose.root_position.z() -= lowest;
   return pose;
@@ -395,7 +395,7 @@ TEST(ComConstraint, ALowerComBendsTheLegsAndKeepsTheFeetOnTheFloor) {
   ApplyComConstraint(skeleton, target, 1.0, &pose);
   const RigGlobalPose after = ForwardKinematics(skeleton, pose);
   for (int foot : {kLeftFoot, kRightFoot}) {
-    EXPECT_GE(std::min(after.joint_positions[foot].z(), after.tail_positions[foot].z()), -1e-9);
+    EXPECT_GE(LowestFootPointHeight(after, foot), -1e-9);
     // Bending the knees forward moves the COM forward, so the root (and the
     // feet with it) shifts back; the feet move only with the root, and only
     // across the floor.
@@ -423,10 +423,22 @@ TEST(ComConstraint, AHigherComMovesTheRootExactlyAndAnUnreachableOneStopsAtTheFl
   ApplyComConstraint(skeleton, com - Eigen::Vector3d(0, 0, 2.0), 1.0, &low);
   const RigGlobalPose g = ForwardKinematics(skeleton, low);
   for (int foot : {kLeftFoot, kRightFoot}) {
-    EXPECT_GE(std::min(g.joint_positions[foot].z(), g.tail_positions[foot].z()), -1e-9);
+    EXPECT_GE(LowestFootPointHeight(g, foot), -1e-9);
   }
   EXPECT_GT(low.root_position.z(), 0.0) << "the root stays above the floor";
   EXPECT_TRUE(low.root_position.allFinite());
+}
+
+TEST(Generation, TeacherForcingOutlivesAShortTruthAndRefusesAnEmptyOne) {
+  auto model = RandomModel(Preset::kPoise);
+  const auto path = StraightComPath(40);
+  const std::vector<RigPose> truth(10, model->standing_pose());
+  GeneratorStats stats;
+  const auto poses = GenerateTeacherForced(model, path, truth, {}, &stats);
+  ASSERT_EQ(poses.size(), path.size());
+  EXPECT_EQ(stats.frames, 40);
+  for (const RigPose& p : poses) EXPECT_TRUE(p.root_position.allFinite());
+  EXPECT_THROW(GenerateTeacherForced(model, path, {}), std::invalid_argument);
 }
 
 // Options for a tiny training run on the committed fixtures (seconds).
