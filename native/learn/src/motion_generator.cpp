@@ -106,8 +106,7 @@ void MotionGenerator::Reset(const std::vector<RigPose>& history) {
     if (!IsFinite(p)) throw std::invalid_argument("Reset: the history holds a non-finite pose");
   }
   output_ = history_.back();
-  com_history_.clear();
-  com_history_.push_back(CenterOfMass(model_->skeleton(), history_.back()));
+  last_com_ = CenterOfMass(model_->skeleton(), history_.back());
   foot_lock_.Reset();
 }
 
@@ -123,7 +122,7 @@ const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_pat
   const double max_step = options_.max_com_speed / RigClip::kFps;
   std::vector<Eigen::Vector3d> path;
   path.reserve(layout.com_offsets.size());
-  Eigen::Vector3d previous = com_history_.back();
+  Eigen::Vector3d previous = last_com_;
   bool clamped = false;
   // Only the samples the network reads are sanitised, from the last COM used.
   int last_index = frame;
@@ -170,8 +169,7 @@ const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_pat
   history_.erase(history_.begin());
   history_.push_back(options_.constrain_history ? shown : predicted);
   output_ = shown;
-  com_history_.push_back(path.front());
-  if (com_history_.size() > 4) com_history_.erase(com_history_.begin());
+  last_com_ = path.front();
   ++stats_.frames;
   return output_;
 }

@@ -89,7 +89,7 @@ class MotionGenerator {
   const RigPose& pose() const;
   // The COM the last Step() followed (after clamping jumps and non-finite
   // samples).
-  const Eigen::Vector3d& com() const { return com_history_.back(); }
+  const Eigen::Vector3d& com() const { return last_com_; }
   // What the network reads: its own last H predictions (see
   // GeneratorOptions::constrain_history), or the poses given to Reset().
   const std::vector<RigPose>& history() const { return history_; }
@@ -104,7 +104,7 @@ class MotionGenerator {
   GeneratorOptions options_;
   std::vector<RigPose> history_;
   RigPose output_;
-  std::vector<Eigen::Vector3d> com_history_;
+  Eigen::Vector3d last_com_{0, 0, 0};  // the COM the last step followed (or Reset's pose's)
   GeneratorStats stats_;
   Eigen::Vector2d contacts_{0, 0};
   FootLock foot_lock_;
