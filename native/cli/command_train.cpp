@@ -26,6 +26,10 @@ void AddTrainCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::Range(72, 300));
   app->add_option("--samples-per-epoch", o->samples_per_epoch,
                   "cap on samples per epoch (default: all)");
+  app->add_option("--com-offsets", o->com_offsets,
+                  "poise preset: frames ahead whose COM is an input, comma-separated "
+                  "(default 0,2,...,20,24,28,32,40,50)")
+      ->delimiter(',');
   app->add_flag("!--no-kinematic-loss", o->kinematic_loss,
                 "ablation: train the poise preset without its position and COM losses");
   app->add_flag("!--no-rollout", o->rollout,

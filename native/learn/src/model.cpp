@@ -159,7 +159,10 @@ std::vector<std::string> Model::validation_clips() const {
 std::string Model::Describe() const {
   std::ostringstream out;
   out << "Poise model, preset " << preset() << ", history " << history() << " frames, "
-      << impl_->network_options.output_size << " outputs";
+      << impl_->network_options.output_size << " outputs, COM input at t";
+  for (size_t i = 1; i < impl_->layout.com_offsets.size(); ++i) {
+    out << (i == 1 ? " and t+" : ",") << impl_->layout.com_offsets[i];
+  }
   if (impl_->training.contains("summary"))
     out << "; " << impl_->training["summary"].get<std::string>();
   return out.str();

@@ -43,8 +43,14 @@ FeatureLayout FeatureLayout::For(Preset preset, int history) {
   FeatureLayout layout;
   layout.preset = preset;
   layout.history = history;
-  layout.com_offsets =
-      preset == Preset::kPaper ? std::vector<int>{0} : std::vector<int>{0, 5, 10, 20};
+  // The paper reads the current COM only. A bake knows the whole path, and
+  // the poise preset reads 1.7 s of it ahead: every 2nd frame up to 20, then
+  // sparser. The dense part shows the step-by-step sway of the COM, which
+  // tells a sidestep from a forward walk (measured on held-out walk-sideways
+  // clips: 21.1 -> 16.9 cm against the 0, 5, 10, 20 it had before).
+  layout.com_offsets = preset == Preset::kPaper
+                           ? std::vector<int>{0}
+                           : std::vector<int>{0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 24, 28, 32, 40, 50};
   return layout;
 }
 

@@ -9,7 +9,8 @@
 //   paper: 15 x axis-angle (Hips relative to F, others local) + root in F = 48
 //   poise: root in F (3) + Hips relative to F as 6D (6) + 14 local 6D (84) = 93,
 //          outputs add 2 foot-contact values (left, right) = 95.
-// COM input: paper: COM at t in F (3); poise: COM at t, t+5, t+10, t+20 in F (12).
+// COM input: paper: COM at t in F (3); poise: COM at t and 15 frames up to t+50
+// in F (48; FeatureLayout::com_offsets).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,9 @@
 #include "poise/training.h"
 
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <chrono>
 #include <cmath>
@@ -207,13 +210,41 @@ Validation Evaluate(ModelImpl& impl, const std::vector<DataClip>& clips,
   return v;
 }
 
+FeatureLayout LayoutFor(const TrainingOptions& options) {
+  FeatureLayout layout = FeatureLayout::For(ParsePreset(options.preset), options.history);
+  if (options.com_offsets.empty()) return layout;
+  if (layout.preset != Preset::kPoise) {
+    throw std::runtime_error("--com-offsets: the paper preset reads the current COM only");
+  }
+  const std::vector<int>& o = options.com_offsets;
+  bool valid = o.front() == 0 && o.back() <= 90;
+  for (size_t i = 1; i < o.size(); ++i) valid = valid && o[i] > o[i - 1];
+  if (!valid) {
+    throw std::runtime_error(
+        "--com-offsets: expected increasing frame offsets starting at 0 and at most 90, "
+        "for example 0,5,10,20");
+  }
+  layout.com_offsets = o;
+  return layout;
+}
+
 }  // namespace
 
 TrainingResult Train(const TrainingOptions& options) {
   const auto start = Clock::now();
+#if defined(__GLIBC__)
+  // Every step allocates and frees batch tensors of several MB. glibc serves
+  // blocks that size with mmap and returns them with munmap, and the page
+  // faults took a fifth of the training time (measured: 49 -> 39 s for 2 x 30k
+  // samples, same losses). Keep freed memory in the heap instead; the peak is
+  // unchanged.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+#endif
   torch::manual_seed(options.seed);
   torch::set_num_threads(std::max(1, options.threads));
-  const FeatureLayout layout = FeatureLayout::For(ParsePreset(options.preset), options.history);
+  const FeatureLayout layout = LayoutFor(options);
   Recipe recipe = RecipeFor(layout);
   if (options.epochs > 0) recipe.epochs = options.epochs;
   if (recipe.rollout_from_epoch == -2) recipe.rollout_from_epoch = recipe.epochs / 2;
@@ -263,15 +294,42 @@ TrainingResult Train(const TrainingOptions& options) {
   const std::string checkpoint = options.output + ".ckpt";
   int first_epoch = 0;
   if (options.resume && std::filesystem::exists(checkpoint)) {
-    torch::serialize::InputArchive archive;
-    archive.load_from(checkpoint);
-    impl->network->load(archive);
-    torch::serialize::InputArchive optimizer_archive;
-    archive.read("optimizer", optimizer_archive);
-    optimizer->load(optimizer_archive);
-    torch::Tensor epoch;
-    archive.read("epoch", epoch);
-    first_epoch = epoch.item<int>();
+    try {
+      // Module::load takes the checkpoint's tensor shapes as they are, so a
+      // checkpoint of another architecture would load silently: compare.
+      std::vector<std::vector<int64_t>> shapes;
+      for (const auto& p : impl->network->named_parameters()) shapes.push_back(p.value().sizes().vec());
+      torch::serialize::InputArchive archive;
+      archive.load_from(checkpoint);
+      impl->network->load(archive);
+      size_t i = 0;
+      for (const auto& p : impl->network->named_parameters()) {
+        if (i >= shapes.size() || p.value().sizes().vec() != shapes[i++]) {
+          throw c10::Error({__func__, __FILE__, static_cast<uint32_t>(__LINE__)},
+                           "parameter " + p.key() + " has another shape");
+        }
+      }
+      torch::serialize::InputArchive optimizer_archive;
+      archive.read("optimizer", optimizer_archive);
+      optimizer->load(optimizer_archive);
+      torch::Tensor offsets;
+      archive.read("com_offsets", offsets);
+      const std::vector<int64_t> expected(layout.com_offsets.begin(), layout.com_offsets.end());
+      if (offsets.numel() != static_cast<int64_t>(expected.size()) ||
+          !torch::equal(offsets, torch::tensor(expected))) {
+        throw c10::Error({__func__, __FILE__, static_cast<uint32_t>(__LINE__)},
+                         "it reads other COM samples ahead");
+      }
+      torch::Tensor epoch;
+      archive.read("epoch", epoch);
+      first_epoch = epoch.item<int>();
+    } catch (const c10::Error& e) {
+      throw std::runtime_error("cannot resume from " + checkpoint +
+                               ": it does not match this preset and these options (" +
+                               e.what_without_backtrace() +
+                               "); train again without --resume, or with the options it was "
+                               "started with");
+    }
     log("resuming from " + checkpoint + " after epoch " + std::to_string(first_epoch));
   }
 
@@ -424,6 +482,8 @@ TrainingResult Train(const TrainingOptions& options) {
     optimizer->save(optimizer_archive);
     archive.write("optimizer", optimizer_archive);
     archive.write("epoch", torch::tensor(epoch + 1));
+    archive.write("com_offsets", torch::tensor(std::vector<int64_t>(layout.com_offsets.begin(),
+                                                                  layout.com_offsets.end())));
     archive.save_to(checkpoint);
     // Save through a temporary Model view of the same impl.
     auto view = ModelImpl::MakeModel(std::make_unique<ModelImpl>(*impl));

@@ -58,11 +58,18 @@ TEST(DataSetWindow, HistoryIsThePreviousPosesInThePreviousRootsFrame) {
     EXPECT_NEAR(history[k * p + 7], 1.0, 1e-6);
   }
   EXPECT_NEAR(target[0], 0.1, 1e-6) << "the target root is one step ahead of the frame";
-  // COM at t, t+5, t+10, t+20: 0.1 m per frame ahead of the root's frame.
+  // COM at t and the frames ahead, in the frame of t-1, clamped to the clip.
   const double com_dx = c.com[t].x() - 2.4;
   EXPECT_NEAR(com[0], com_dx, 1e-6);
-  EXPECT_NEAR(com[3], com_dx + 0.5, 1e-6);
-  EXPECT_NEAR(com[9], c.com[std::min(t + 20, 39)].x() - 2.4, 1e-6) << "clamped to the last frame";
+  ASSERT_GE(layout.com_offsets.size(), 2u);
+  EXPECT_EQ(layout.com_offsets[0], 0);
+  EXPECT_NEAR(com[3], com_dx + 0.1 * layout.com_offsets[1], 1e-6) << "0.1 m per frame ahead";
+  for (size_t k = 0; k < layout.com_offsets.size(); ++k) {
+    const int f = std::min(t + layout.com_offsets[k], 39);
+    EXPECT_NEAR(com[3 * k], c.com[f].x() - 2.4, 1e-6) << "offset " << layout.com_offsets[k];
+    EXPECT_NEAR(com[3 * k + 2], c.com[f].z(), 1e-6);
+  }
+  EXPECT_GT(t + layout.com_offsets.back(), 39) << "the test must cover clamping at the end";
 }
 
 TEST(DataSetWindow, StartOfClipIsPaddedWithTheFirstPose) {
@@ -490,6 +497,47 @@ TEST(Training, RolloutEpochsTrainAndStayFinite) {
   ASSERT_TRUE(r.model);
   EXPECT_TRUE(std::isfinite(r.final_train_loss));
   EXPECT_NE(r.model->Describe().find("rollout"), std::string::npos) << r.model->Describe();
+}
+
+TEST(Training, TheComWindowIsAnOptionThatTheModelFileKeeps) {
+  TrainingOptions options = TinyTraining("window.pmdl", 1);
+  options.com_offsets = {0, 3, 7};
+  fs::remove(options.output + ".ckpt");
+  Train(options);
+  const auto model = Model::Load(options.output);
+  EXPECT_EQ(model->impl().layout.com_offsets, (std::vector<int>{0, 3, 7}));
+  EXPECT_NE(model->Describe().find("COM input at t and t+3,7"), std::string::npos)
+      << model->Describe();
+  const std::vector<Eigen::Vector3d> path(20, Eigen::Vector3d(0, 0, 0.9));
+  for (const RigPose& p : GenerateMotion(model, path, {})) {
+    EXPECT_TRUE(p.root_position.allFinite());
+  }
+
+  // A checkpoint started with another window is refused with a reason, both
+  // when the network's shapes differ and when only the offsets do.
+  for (const std::vector<int>& other : {std::vector<int>{0, 5}, std::vector<int>{0, 4, 7}}) {
+    options.com_offsets = other;
+    options.resume = true;
+    try {
+      Train(options);
+      ADD_FAILURE() << "resuming with another COM window must fail";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot resume"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Training, BadComWindowsAreRefusedBeforeAnyWork) {
+  for (const std::vector<int>& bad :
+       {std::vector<int>{5, 10}, std::vector<int>{0, 10, 10}, std::vector<int>{0, 120}}) {
+    TrainingOptions options = TinyTraining("bad_window.pmdl", 1);
+    options.com_offsets = bad;
+    EXPECT_THROW(Train(options), std::runtime_error);
+  }
+  TrainingOptions paper = TinyTraining("bad_window.pmdl", 1);
+  paper.preset = "paper";
+  paper.com_offsets = {0, 5};
+  EXPECT_THROW(Train(paper), std::runtime_error);
 }
 
 TEST(Training, ResumesFromTheCheckpointOfTheLastEpoch) {

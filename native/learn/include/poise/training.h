@@ -18,6 +18,9 @@ struct TrainingOptions {
   unsigned seed = 1;
   int history = 90;
   int batch_size = 256;
+  // Frames after t whose COM path samples are inputs (poise preset only; the
+  // first must be 0, increasing, at most 90). Empty: the preset's default.
+  std::vector<int> com_offsets;
   // Upper bound on samples drawn per epoch (0: all); keeps an epoch short.
   long samples_per_epoch = 0;
   // Ablation switches (all on by default): the kinematic losses on positions
