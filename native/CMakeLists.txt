@@ -17,6 +17,7 @@ add_library(poise_core STATIC
   src/clip_ops.cpp
   src/motion_metrics.cpp
   src/leg_ik.cpp
+  src/foot_planting.cpp
 )
 target_include_directories(poise_core PUBLIC include PRIVATE src)
 target_link_libraries(poise_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

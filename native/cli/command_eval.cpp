@@ -54,7 +54,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_option("--json", a->json, "write every per-clip score as JSON");
   app->add_flag("--ablations", a->ablations,
                 "also run the model with foot locking, without the COM constraint, without "
-                "smoothing and with the constrained pose fed back");
+                "smoothing, with foot planting and with the constrained pose fed back");
   commands->push_back(
       {app, [a] {
          std::shared_ptr<const Model> model =
@@ -74,6 +74,10 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            unsmoothed.smoothing_frames = 0;
            methods.push_back(
                MakeModelMethod(model, methods[0]->name() + " unsmoothed", unsmoothed));
+           GeneratorOptions planted;
+           planted.foot_planting = true;
+           methods.push_back(
+               MakeModelMethod(model, methods[0]->name() + " +foot-plant", planted));
            GeneratorOptions fed_back;
            fed_back.constrain_history = true;
            methods.push_back(

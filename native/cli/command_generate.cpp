@@ -16,6 +16,7 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
   struct Args {
     std::string com, output, model, seed, teacher, units = "cm";
     bool foot_locking = false;
+    bool foot_planting = GeneratorOptions().foot_planting;
     double smoothing = GeneratorOptions().smoothing_frames;
   };
   auto a = std::make_shared<Args>();
@@ -33,6 +34,9 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::IsMember({"cm", "m"}));
   app->add_flag("--foot-locking", a->foot_locking,
                 "pin planted feet with leg IK (experimental: see docs/results.md)");
+  app->add_flag("--foot-planting", a->foot_planting,
+                "hold feet in contact with the floor still, afterwards (experimental: see "
+                "docs/results.md)");
   app->add_option("--smoothing", a->smoothing,
                   "Gaussian smoothing of the result, in frames (default 1.5; 0: off; not with "
                   "--teacher)")
@@ -45,6 +49,7 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
          GeneratorOptions options;
          options.foot_locking = a->foot_locking;
          options.smoothing_frames = a->smoothing;
+         options.foot_planting = a->foot_planting;
          RigClip out;
          out.skeleton = model->skeleton();
          GeneratorStats stats;

@@ -23,6 +23,7 @@ poise_core_test(retarget_test retarget_test.cpp)
 poise_core_test(clip_ops_test clip_ops_test.cpp)
 poise_core_test(motion_metrics_test motion_metrics_test.cpp)
 poise_core_test(leg_ik_test leg_ik_test.cpp)
+poise_core_test(foot_planting_test foot_planting_test.cpp)
 poise_core_test(fixtures_test fixtures_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
 

@@ -6,6 +6,7 @@
 #include "model_impl.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
+#include "poise/foot_planting.h"
 #include "poise/kinematics.h"
 #include "poise/leg_ik.h"
 
@@ -197,10 +198,13 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
   out.poses.reserve(com_path.size());
   std::vector<Eigen::Vector3d> followed;
   followed.reserve(com_path.size());
+  std::vector<Eigen::Vector2d> contacts;
+  if (model->impl().layout.has_contacts()) contacts.reserve(com_path.size());
   const int total = static_cast<int>(com_path.size());
   for (int f = 0; f < total; ++f) {
     out.poses.push_back(generator.Step(com_path, f));
     followed.push_back(generator.com());
+    if (model->impl().layout.has_contacts()) contacts.push_back(generator.contacts());
     if (progress && (f % 50 == 0 || f + 1 == total) && !progress(f + 1, total)) {
       throw std::runtime_error("cancelled");
     }
@@ -214,6 +218,7 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
       }
     }
   }
+  if (options.foot_planting) PlantFootContacts(&out, contacts);
   return out.poses;
 }
 

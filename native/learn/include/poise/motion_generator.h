@@ -51,6 +51,12 @@ struct GeneratorOptions {
   // out the frame-to-frame jitter of per-frame predictions (measured as jerk)
   // at the cost of a little detail. The network's history is not filtered.
   double smoothing_frames = 1.5;
+  // GenerateMotion only: after smoothing, feet in contact with the floor are
+  // held still (foot_planting.h PlantFootContacts, using the model's contact
+  // outputs where it has them), the COM path kept. Off by default: measured on
+  // held-out clips it takes foot skating from 49 to 42 cm/s but doubles the
+  // jerk and costs 3.7 deg of joint angle (docs/results.md).
+  bool foot_planting = false;
 };
 
 // The COM constraint (GeneratorOptions::com_correction): moves the root by
@@ -112,7 +118,7 @@ class MotionGenerator {
 
 // Generates one pose per COM sample. `seed` (may be empty) is the starting
 // history; without it the motion starts standing under com_path[0]. Applies
-// GeneratorOptions::smoothing_frames.
+// GeneratorOptions::smoothing_frames and foot_planting.
 // `progress(done, total)` is called now and then; returning false cancels
 // (the function then throws std::runtime_error("cancelled")).
 std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,

@@ -1,0 +1,49 @@
+// Foot planting: takes the slide out of feet that should stand still.
+//
+// Works on a whole clip, so both ends of every contact are known (a bake, or
+// `poise generate`, has the whole path):
+//  - a foot is in contact on the frames where its lowest point (ankle or toe
+//    tip) is within `contact_height` of the floor (z = 0) and it is slow: its
+//    lowest point moves slower than `contact_speed`, or the model's contact
+//    output for that frame (optional) is above one half;
+//  - gaps of up to `max_gap` frames inside a contact are closed, and contacts
+//    shorter than `min_contact_frames` are dropped;
+//  - during a contact the foot is held rigid: its ankle stays at the
+//    contact's mean horizontal position, at the height and with the world
+//    rotation of its stillest frame (so the toe stays too);
+//  - the hold is blended in before and out after a contact over
+//    `blend_frames` frames (smoothstep), so a foot never snaps;
+//  - the legs reach the held ankles with two-bone IK (leg_ik.h); a leg that
+//    cannot reach gets as close as it can. Moving the legs moves the COM, so
+//    the root is then shifted to put the COM back where it was and the legs
+//    are solved again (twice): the COM path of the clip is kept to well under
+//    a millimetre (checked by the tests).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "poise/rig.h"
+
+namespace poise {
+
+struct FootPlantingOptions {
+  double contact_height = 0.04;  // m, lowest foot point above the floor
+  double contact_speed = 0.35;   // m/s, horizontal speed of the lowest foot point
+  int max_gap = 2;               // frames
+  int min_contact_frames = 4;
+  int blend_frames = 4;
+};
+
+struct FootPlantingStats {
+  int contacts = 0;        // both feet
+  int planted_frames = 0;  // foot-frames held (both feet, blends excluded)
+};
+
+// Plants the feet of `clip` in place. `contacts` is empty or holds one
+// (left, right) contact probability per frame. Throws std::invalid_argument
+// when `contacts` is neither empty nor one per frame.
+FootPlantingStats PlantFootContacts(RigClip* clip, const std::vector<Eigen::Vector2d>& contacts,
+                                    const FootPlantingOptions& options = {});
+
+}  // namespace poise

@@ -1,0 +1,167 @@
+#include "poise/foot_planting.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+#include <string>
+
+#include "poise/center_of_mass.h"
+#include "poise/kinematics.h"
+#include "poise/leg_ik.h"
+
+namespace poise {
+namespace {
+
+struct Contact {
+  int begin = 0, end = 0;  // frames [begin, end)
+  Eigen::Vector3d ankle{0, 0, 0};
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // foot, world
+};
+
+// The lowest point of a foot: its joint (the ankle) or its tail (the toe tip).
+Eigen::Vector3d LowestPoint(const RigGlobalPose& g, int foot, bool* is_toe = nullptr) {
+  const bool toe = g.tail_positions[foot].z() < g.joint_positions[foot].z();
+  if (is_toe) *is_toe = toe;
+  return toe ? g.tail_positions[foot] : g.joint_positions[foot];
+}
+
+// Horizontal speed (m/s) of the lowest point of `foot` at frame f, following
+// the same point (ankle or toe) over the neighbouring frames.
+double LowestPointSpeed(const std::vector<RigGlobalPose>& g, int foot, int f) {
+  const int n = static_cast<int>(g.size());
+  if (n < 2) return 0;
+  bool toe = false;
+  LowestPoint(g[f], foot, &toe);
+  const int a = std::max(0, f - 1), b = std::min(n - 1, f + 1);
+  const auto& pa = toe ? g[a].tail_positions[foot] : g[a].joint_positions[foot];
+  const auto& pb = toe ? g[b].tail_positions[foot] : g[b].joint_positions[foot];
+  return (pb - pa).head<2>().norm() * RigClip::kFps / (b - a);
+}
+
+std::vector<Contact> FindContacts(const std::vector<RigGlobalPose>& g, int side,
+                                  const std::vector<Eigen::Vector2d>& contacts,
+                                  const FootPlantingOptions& o) {
+  const int foot = side == 0 ? kLeftFoot : kRightFoot;
+  const int n = static_cast<int>(g.size());
+  std::vector<double> speed(n);
+  std::vector<char> in(n);
+  for (int f = 0; f < n; ++f) {
+    speed[f] = LowestPointSpeed(g, foot, f);
+    const bool low = LowestFootPointHeight(g[f], foot) < o.contact_height;
+    const bool said = !contacts.empty() && contacts[f][side] > 0.5;
+    in[f] = low && (speed[f] < o.contact_speed || said);
+  }
+  // Close short gaps between two contact frames.
+  for (int f = 0; f < n;) {
+    if (in[f]) {
+      ++f;
+      continue;
+    }
+    int g_end = f;
+    while (g_end < n && !in[g_end]) ++g_end;
+    if (f > 0 && g_end < n && g_end - f <= o.max_gap) std::fill(in.begin() + f, in.begin() + g_end, 1);
+    f = g_end;
+  }
+  std::vector<Contact> out;
+  for (int f = 0; f < n;) {
+    if (!in[f]) {
+      ++f;
+      continue;
+    }
+    Contact c;
+    c.begin = f;
+    while (f < n && in[f]) ++f;
+    c.end = f;
+    if (c.end - c.begin < o.min_contact_frames) continue;
+    int stillest = c.begin;
+    Eigen::Vector2d mean(0, 0);
+    for (int k = c.begin; k < c.end; ++k) {
+      if (speed[k] < speed[stillest]) stillest = k;
+      mean += g[k].joint_positions[foot].head<2>();
+    }
+    mean /= c.end - c.begin;
+    c.ankle = Eigen::Vector3d(mean.x(), mean.y(), g[stillest].joint_positions[foot].z());
+    c.rotation = g[stillest].rotations[foot];
+    out.push_back(c);
+  }
+  return out;
+}
+
+double Smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+// How much of contact c holds frame f: 1 inside, easing to 0 over `blend`
+// frames on either side.
+double HoldWeight(const Contact& c, int f, int blend) {
+  if (f >= c.begin && f < c.end) return 1;
+  const int away = f < c.begin ? c.begin - f : f - (c.end - 1);
+  return Smoothstep(1.0 - static_cast<double>(away) / (blend + 1));
+}
+
+}  // namespace
+
+FootPlantingStats PlantFootContacts(RigClip* clip, const std::vector<Eigen::Vector2d>& contacts,
+                                    const FootPlantingOptions& options) {
+  const int n = clip->frame_count();
+  if (!contacts.empty() && static_cast<int>(contacts.size()) != n) {
+    throw std::invalid_argument("PlantFootContacts: " + std::to_string(contacts.size()) +
+                                " contact samples for " + std::to_string(n) + " frames");
+  }
+  const RigSkeleton& skeleton = clip->skeleton;
+  std::vector<RigGlobalPose> g(n);
+  for (int f = 0; f < n; ++f) ForwardKinematics(skeleton, clip->poses[f], &g[f]);
+
+  FootPlantingStats stats;
+  // Per side and frame: the held ankle and foot rotation, and the weight.
+  struct Hold {
+    double weight = 0;
+    Eigen::Vector3d ankle{0, 0, 0};
+    Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  };
+  std::vector<std::array<Hold, 2>> holds(n);
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<Contact> found = FindContacts(g, side, contacts, options);
+    stats.contacts += static_cast<int>(found.size());
+    for (const Contact& c : found) {
+      stats.planted_frames += c.end - c.begin;
+      const int from = std::max(0, c.begin - options.blend_frames);
+      const int to = std::min(n, c.end + options.blend_frames);
+      for (int f = from; f < to; ++f) {
+        const double w = HoldWeight(c, f, options.blend_frames);
+        Hold& h = holds[f][side];
+        if (w <= h.weight) continue;
+        h.weight = w;
+        h.ankle = c.ankle;
+        h.rotation = c.rotation;
+      }
+    }
+  }
+
+  for (int f = 0; f < n; ++f) {
+    if (holds[f][0].weight <= 0 && holds[f][1].weight <= 0) continue;
+    RigPose& pose = clip->poses[f];
+    const Eigen::Vector3d com = CenterOfMass(skeleton, pose);
+    for (int round = 0; round < 3; ++round) {
+      for (int side = 0; side < 2; ++side) {
+        const Hold& h = holds[f][side];
+        if (h.weight <= 0) continue;
+        const int upleg = side == 0 ? kLeftUpLeg : kRightUpLeg;
+        const int foot = upleg + 2;
+        const Eigen::Vector3d target =
+            g[f].joint_positions[foot] + h.weight * (h.ankle - g[f].joint_positions[foot]);
+        const Eigen::Quaterniond rotation = g[f].rotations[foot].slerp(h.weight, h.rotation);
+        SolveLegIk(skeleton, upleg, target, &pose);
+        const RigGlobalPose solved = ForwardKinematics(skeleton, pose);
+        pose.local_rotations[foot] = (solved.rotations[upleg + 1].conjugate() * rotation).normalized();
+      }
+      if (round == 2) break;
+      pose.root_position += com - CenterOfMass(skeleton, pose);
+    }
+  }
+  return stats;
+}
+
+}  // namespace poise
