@@ -76,8 +76,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
                MakeModelMethod(model, methods[0]->name() + " unsmoothed", unsmoothed));
            GeneratorOptions planted;
            planted.foot_planting = true;
-           methods.push_back(
-               MakeModelMethod(model, methods[0]->name() + " +foot-plant", planted));
+           methods.push_back(MakeModelMethod(model, methods[0]->name() + " +foot-plant", planted));
            GeneratorOptions fed_back;
            fed_back.constrain_history = true;
            methods.push_back(

@@ -60,7 +60,8 @@ std::vector<Contact> FindContacts(const std::vector<RigGlobalPose>& g, int side,
     }
     int g_end = f;
     while (g_end < n && !in[g_end]) ++g_end;
-    if (f > 0 && g_end < n && g_end - f <= o.max_gap) std::fill(in.begin() + f, in.begin() + g_end, 1);
+    if (f > 0 && g_end < n && g_end - f <= o.max_gap)
+      std::fill(in.begin() + f, in.begin() + g_end, 1);
     f = g_end;
   }
   std::vector<Contact> out;
@@ -155,7 +156,8 @@ FootPlantingStats PlantFootContacts(RigClip* clip, const std::vector<Eigen::Vect
         const Eigen::Quaterniond rotation = g[f].rotations[foot].slerp(h.weight, h.rotation);
         SolveLegIk(skeleton, upleg, target, &pose);
         const RigGlobalPose solved = ForwardKinematics(skeleton, pose);
-        pose.local_rotations[foot] = (solved.rotations[upleg + 1].conjugate() * rotation).normalized();
+        pose.local_rotations[foot] =
+            (solved.rotations[upleg + 1].conjugate() * rotation).normalized();
       }
       if (round == 2) break;
       pose.root_position += com - CenterOfMass(skeleton, pose);

@@ -58,7 +58,8 @@ TEST(FootPlanting, HoldsSlidingFeetStillAndKeepsTheComPath) {
 
   const std::vector<V> com_after = CenterOfMassTrack(clip);
   double worst = 0;
-  for (size_t f = 0; f < com_after.size(); ++f) worst = std::max(worst, (com_after[f] - com_before[f]).norm());
+  for (size_t f = 0; f < com_after.size(); ++f)
+    worst = std::max(worst, (com_after[f] - com_before[f]).norm());
   EXPECT_LT(worst, 1e-3) << "the COM moves " << worst << " m";
 
   // Inside the right foot's contact (away from the clip's ends) the foot is
@@ -95,7 +96,8 @@ TEST(FootPlanting, FeetInTheAirAreLeftAlone) {
   EXPECT_EQ(PlantFootContacts(&clip, {}).contacts, 0);
   for (int f = 0; f < clip.frame_count(); ++f) {
     for (int j = 0; j < kRigJointCount; ++j) {
-      EXPECT_EQ(clip.poses[f].local_rotations[j].coeffs(), before.poses[f].local_rotations[j].coeffs());
+      EXPECT_EQ(clip.poses[f].local_rotations[j].coeffs(),
+                before.poses[f].local_rotations[j].coeffs());
     }
   }
 }

@@ -48,9 +48,9 @@ FeatureLayout FeatureLayout::For(Preset preset, int history) {
   // sparser. The dense part shows the step-by-step sway of the COM, which
   // tells a sidestep from a forward walk (measured on held-out walk-sideways
   // clips: 21.1 -> 16.9 cm against the 0, 5, 10, 20 it had before).
-  layout.com_offsets = preset == Preset::kPaper
-                           ? std::vector<int>{0}
-                           : std::vector<int>{0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 24, 28, 32, 40, 50};
+  layout.com_offsets = preset == Preset::kPaper ? std::vector<int>{0}
+                                                : std::vector<int>{0,  2,  4,  6,  8,  10, 12, 14,
+                                                                   16, 18, 20, 24, 28, 32, 40, 50};
   return layout;
 }
 

@@ -280,6 +280,7 @@ TrainingResult Train(const TrainingOptions& options) {
   const TorchRig rig(data.skeleton);
   const bool kinematic_loss = layout.preset == Preset::kPoise && options.kinematic_loss &&
                               (recipe.position_weight > 0 || recipe.com_weight > 0);
+  const bool skate_loss = kinematic_loss && options.skate_loss_weight > 0;
   double standing_height = 0;
   impl->standing_pose = StandingPose(data.train, &standing_height);
 
@@ -298,7 +299,8 @@ TrainingResult Train(const TrainingOptions& options) {
       // Module::load takes the checkpoint's tensor shapes as they are, so a
       // checkpoint of another architecture would load silently: compare.
       std::vector<std::vector<int64_t>> shapes;
-      for (const auto& p : impl->network->named_parameters()) shapes.push_back(p.value().sizes().vec());
+      for (const auto& p : impl->network->named_parameters())
+        shapes.push_back(p.value().sizes().vec());
       torch::serialize::InputArchive archive;
       archive.load_from(checkpoint);
       impl->network->load(archive);
@@ -356,6 +358,7 @@ TrainingResult Train(const TrainingOptions& options) {
   std::unique_ptr<RolloutTracks> tracks;
   std::string recipe_notes;
   if (kinematic_loss) recipe_notes += ", kinematic losses";
+  if (skate_loss) recipe_notes += ", foot skating loss";
   if (recipe.rollout_from_epoch >= 0) {
     recipe_notes += ", rollout from epoch " + std::to_string(recipe.rollout_from_epoch + 1);
   }
@@ -425,6 +428,27 @@ TrainingResult Train(const TrainingOptions& options) {
                recipe.position_weight * scale * (points - target_points).pow(2).sum(-1).mean() +
                recipe.com_weight * scale *
                    (rig.CenterOfMass(points) - com_target).pow(2).sum(-1).mean();
+        if (skate_loss) {
+          // Foot skating (TrainingOptions::skate_loss_weight). Both poses are
+          // in the body frame of the last history frame.
+          torch::Tensor previous;
+          {
+            torch::NoGradGuard no_grad;
+            previous = rig.Points(batch.history.select(1, layout.history - 1));
+          }
+          using torch::indexing::Slice;
+          const int p = layout.pose_size();
+          const torch::Tensor planted = batch.target.index({Slice(), Slice(p, p + 2)});  // [B, 2]
+          const torch::Tensor feet = torch::tensor(
+              {kLeftFoot, kRightFoot, kRigJointCount + kLeftFoot, kRigJointCount + kRightFoot});
+          const torch::Tensor slide =
+              (points.index_select(1, feet) - previous.index_select(1, feet))
+                  .index({Slice(), Slice(), Slice(0, 2)})
+                  .pow(2)
+                  .sum(-1);  // [B, 4]: ankles, then toes
+          loss = loss + options.skate_loss_weight * scale *
+                            (slide * planted.repeat({1, 2})).sum(-1).mean();
+        }
       }
       loss.backward();
       optimizer->step();
@@ -468,6 +492,7 @@ TrainingResult Train(const TrainingOptions& options) {
         {"epochs", epoch + 1},
         {"seed", options.seed},
         {"kinematic_loss", kinematic_loss},
+        {"skate_loss_weight", skate_loss ? options.skate_loss_weight : 0.0},
         {"crouch_variants", options.crouch_variants},
         {"rollout_from_epoch", recipe.rollout_from_epoch < 0 ? -1 : recipe.rollout_from_epoch + 1},
         {"threads", options.threads},
@@ -483,7 +508,7 @@ TrainingResult Train(const TrainingOptions& options) {
     archive.write("optimizer", optimizer_archive);
     archive.write("epoch", torch::tensor(epoch + 1));
     archive.write("com_offsets", torch::tensor(std::vector<int64_t>(layout.com_offsets.begin(),
-                                                                  layout.com_offsets.end())));
+                                                                    layout.com_offsets.end())));
     archive.save_to(checkpoint);
     // Save through a temporary Model view of the same impl.
     auto view = ModelImpl::MakeModel(std::make_unique<ModelImpl>(*impl));

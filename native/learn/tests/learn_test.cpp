@@ -540,6 +540,18 @@ TEST(Training, BadComWindowsAreRefusedBeforeAnyWork) {
   EXPECT_THROW(Train(paper), std::runtime_error);
 }
 
+TEST(Training, TheExperimentalSkateLossTrainsAndStaysFinite) {
+  TrainingOptions options = TinyTraining("skate.pmdl", 2);
+  options.skate_loss_weight = 0.5;
+  const TrainingResult r = Train(options);
+  ASSERT_TRUE(r.model);
+  EXPECT_TRUE(std::isfinite(r.final_train_loss));
+  EXPECT_NE(r.model->Describe().find("foot skating loss"), std::string::npos)
+      << r.model->Describe();
+  TrainingOptions off = TinyTraining("no_skate.pmdl", 2);
+  EXPECT_NE(Train(off).final_train_loss, r.final_train_loss) << "the weight must matter";
+}
+
 TEST(Training, ResumesFromTheCheckpointOfTheLastEpoch) {
   TrainingOptions options = TinyTraining("resume.pmdl", 1);
   fs::remove(options.output + ".ckpt");

@@ -27,6 +27,12 @@ struct TrainingOptions {
   // and COM and rollout training (poise preset), and the synthetic crouch
   // variants in the data set.
   bool kinematic_loss = true;
+  // Experimental, off (0): weight of a foot skating loss among the kinematic
+  // losses: the horizontal motion of each foot's ankle and toe tip from the
+  // last history frame to the prediction, where the capture has that foot
+  // planted. Measured (docs/results.md): at 1 it cut foot skating by a third
+  // and cost 11.6 deg of joint angle; at 0.1 it was worse on every count.
+  double skate_loss_weight = 0;
   bool rollout = true;
   bool crouch_variants = true;
   bool resume = false;
