@@ -24,8 +24,10 @@ bool IsFinite(const RigPose& pose) {
 namespace {
 
 // How far a leg may fold: the hip stays at least this fraction of the leg's
-// length (thigh + shin) away from the ankle, about a deep crouch.
-constexpr double kMinHipToAnkle = 0.45;
+// length (thigh + shin) away from the ankle, a full squat. The deepest
+// held-out squat in the capture reaches 20%; at 45% the COM constraint missed
+// it by up to 13 cm (docs/results.md).
+constexpr double kMinHipToAnkle = 0.25;
 
 // Lifts each foot that is below the floor onto it by bending its leg, first
 // raising the root where a leg would have to fold further than it can.

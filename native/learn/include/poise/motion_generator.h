@@ -63,7 +63,7 @@ struct GeneratorOptions {
 // `strength` times the gap between `com` and the pose's COM; a foot that is
 // then below the floor (z = 0) is lifted onto it by bending its leg (two-bone
 // IK, foot rotation kept), never folding a leg so far that the hip comes
-// closer than 45% of the leg's length to the ankle; root and legs alternate a
+// closer than 25% of the leg's length to the ankle; root and legs alternate a
 // few times since bending moves the legs' share of the COM. What the legs
 // cannot take lifts the root: the feet never end below the floor.
 void ApplyComConstraint(const RigSkeleton& skeleton, const Eigen::Vector3d& com, double strength,
