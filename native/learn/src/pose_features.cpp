@@ -45,9 +45,9 @@ FeatureLayout FeatureLayout::For(Preset preset, int history) {
   layout.history = history;
   // The paper reads the current COM only. A bake knows the whole path, and
   // the poise preset reads 1.7 s of it ahead: every 2nd frame up to 20, then
-  // sparser. The dense part shows the step-by-step sway of the COM, which
-  // tells a sidestep from a forward walk (measured on held-out walk-sideways
-  // clips: 21.1 -> 16.9 cm against the 0, 5, 10, 20 it had before).
+  // sparser, so the step-by-step sway of the COM is visible (measured against
+  // the 0, 5, 10, 20 it had before: held-out 15.7 -> 15.1 deg, walk-sideways
+  // 21.1 -> 16.9 cm; docs/results.md).
   layout.com_offsets = preset == Preset::kPaper ? std::vector<int>{0}
                                                 : std::vector<int>{0,  2,  4,  6,  8,  10, 12, 14,
                                                                    16, 18, 20, 24, 28, 32, 40, 50};
