@@ -19,24 +19,17 @@ struct Contact {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // foot, world
 };
 
-// The lowest point of a foot: its joint (the ankle) or its tail (the toe tip).
-Eigen::Vector3d LowestPoint(const RigGlobalPose& g, int foot, bool* is_toe = nullptr) {
-  const bool toe = g.tail_positions[foot].z() < g.joint_positions[foot].z();
-  if (is_toe) *is_toe = toe;
-  return toe ? g.tail_positions[foot] : g.joint_positions[foot];
-}
-
 // Horizontal speed (m/s) of the lowest point of `foot` at frame f, following
 // the same point (ankle or toe) over the neighbouring frames.
 double LowestPointSpeed(const std::vector<RigGlobalPose>& g, int foot, int f) {
   const int n = static_cast<int>(g.size());
   if (n < 2) return 0;
-  bool toe = false;
-  LowestPoint(g[f], foot, &toe);
+  const FootPoint point = LowestFootPoint(g[f], foot);
   const int a = std::max(0, f - 1), b = std::min(n - 1, f + 1);
-  const auto& pa = toe ? g[a].tail_positions[foot] : g[a].joint_positions[foot];
-  const auto& pb = toe ? g[b].tail_positions[foot] : g[b].joint_positions[foot];
-  return (pb - pa).head<2>().norm() * RigClip::kFps / (b - a);
+  return (FootPointPosition(g[b], foot, point) - FootPointPosition(g[a], foot, point))
+             .head<2>()
+             .norm() *
+         RigClip::kFps / (b - a);
 }
 
 std::vector<Contact> FindContacts(const std::vector<RigGlobalPose>& g, int side,
@@ -127,7 +120,6 @@ FootPlantingStats PlantFootContacts(RigClip* clip, const std::vector<Eigen::Vect
     const std::vector<Contact> found = FindContacts(g, side, contacts, options);
     stats.contacts += static_cast<int>(found.size());
     for (const Contact& c : found) {
-      stats.planted_frames += c.end - c.begin;
       const int from = std::max(0, c.begin - options.blend_frames);
       const int to = std::min(n, c.end + options.blend_frames);
       for (int f = from; f < to; ++f) {

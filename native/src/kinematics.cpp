@@ -52,8 +52,17 @@ RigGlobalPose ForwardKinematicsRecursive(const RigSkeleton& skeleton, const RigP
   return out;
 }
 
+FootPoint LowestFootPoint(const RigGlobalPose& pose, int foot) {
+  return pose.tail_positions[foot].z() < pose.joint_positions[foot].z() ? FootPoint::kToe
+                                                                        : FootPoint::kAnkle;
+}
+
+const Eigen::Vector3d& FootPointPosition(const RigGlobalPose& pose, int foot, FootPoint point) {
+  return point == FootPoint::kToe ? pose.tail_positions[foot] : pose.joint_positions[foot];
+}
+
 double LowestFootPointHeight(const RigGlobalPose& pose, int foot) {
-  return std::min(pose.joint_positions[foot].z(), pose.tail_positions[foot].z());
+  return FootPointPosition(pose, foot, LowestFootPoint(pose, foot)).z();
 }
 
 }  // namespace poise

@@ -27,10 +27,9 @@ double FootSkatingCmPerS(const RigClip& clip, double contact_height, double floo
   for (size_t f = 1; f < g.size(); ++f) {
     for (int foot : {kLeftFoot, kRightFoot}) {
       // The lower of ankle and toe tip, the same point in both frames.
-      const bool toe = g[f].tail_positions[foot].z() < g[f].joint_positions[foot].z();
-      const Eigen::Vector3d now = toe ? g[f].tail_positions[foot] : g[f].joint_positions[foot];
-      const Eigen::Vector3d before =
-          toe ? g[f - 1].tail_positions[foot] : g[f - 1].joint_positions[foot];
+      const FootPoint point = LowestFootPoint(g[f], foot);
+      const Eigen::Vector3d& now = FootPointPosition(g[f], foot, point);
+      const Eigen::Vector3d& before = FootPointPosition(g[f - 1], foot, point);
       if (now.z() - floor > contact_height) continue;
       sum += std::hypot(now.x() - before.x(), now.y() - before.y()) * RigClip::kFps;
       ++count;

@@ -36,8 +36,7 @@ struct FootPlantingOptions {
 };
 
 struct FootPlantingStats {
-  int contacts = 0;        // both feet
-  int planted_frames = 0;  // foot-frames held (both feet, blends excluded)
+  int contacts = 0;  // both feet
 };
 
 // Plants the feet of `clip` in place. `contacts` is empty or holds one

@@ -27,8 +27,13 @@ struct RigGlobalPose {
 void ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose, RigGlobalPose* out);
 RigGlobalPose ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose);
 
-// Height above z = 0 of the lowest point of a foot (kLeftFoot or kRightFoot):
-// the lower of its joint (the ankle) and its tail (the toe tip).
+// The lowest point of a foot (kLeftFoot or kRightFoot): the lower of its
+// joint (the ankle) and its tail (the toe tip). Code that follows that point
+// over frames asks which one it is, then reads the same point in each frame.
+enum class FootPoint { kAnkle, kToe };
+FootPoint LowestFootPoint(const RigGlobalPose& pose, int foot);
+const Eigen::Vector3d& FootPointPosition(const RigGlobalPose& pose, int foot, FootPoint point);
+// Height above z = 0 of the lowest point of a foot.
 double LowestFootPointHeight(const RigGlobalPose& pose, int foot);
 
 // Same result, computed by recursion over the children of each joint.

@@ -68,10 +68,8 @@ std::vector<std::array<float, 2>> FootContacts(const RigClip& clip) {
     for (int side = 0; side < 2; ++side) {
       const int foot = side == 0 ? kLeftFoot : kRightFoot;
       bool planted = false;
-      for (bool tail : {false, true}) {
-        auto at = [&](size_t i) {
-          return tail ? g[i].tail_positions[foot] : g[i].joint_positions[foot];
-        };
+      for (FootPoint point : {FootPoint::kAnkle, FootPoint::kToe}) {
+        auto at = [&](size_t i) { return FootPointPosition(g[i], foot, point); };
         const Eigen::Vector3d p = at(f);
         const Eigen::Vector3d v =
             (at(next) - at(prev)) * (RigClip::kFps / std::max<size_t>(1, next - prev));

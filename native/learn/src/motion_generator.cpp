@@ -200,13 +200,15 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
   out.poses.reserve(com_path.size());
   std::vector<Eigen::Vector3d> followed;
   followed.reserve(com_path.size());
+  // The model's contact outputs, kept only for foot planting.
+  const bool keep_contacts = options.foot_planting && model->impl().layout.has_contacts();
   std::vector<Eigen::Vector2d> contacts;
-  if (model->impl().layout.has_contacts()) contacts.reserve(com_path.size());
+  if (keep_contacts) contacts.reserve(com_path.size());
   const int total = static_cast<int>(com_path.size());
   for (int f = 0; f < total; ++f) {
     out.poses.push_back(generator.Step(com_path, f));
     followed.push_back(generator.com());
-    if (model->impl().layout.has_contacts()) contacts.push_back(generator.contacts());
+    if (keep_contacts) contacts.push_back(generator.contacts());
     if (progress && (f % 50 == 0 || f + 1 == total) && !progress(f + 1, total)) {
       throw std::runtime_error("cancelled");
     }

@@ -228,6 +228,11 @@ FeatureLayout LayoutFor(const TrainingOptions& options) {
   return layout;
 }
 
+// The COM window as a tensor, kept in checkpoints to refuse resuming with another.
+torch::Tensor OffsetsTensor(const FeatureLayout& layout) {
+  return torch::tensor(std::vector<int64_t>(layout.com_offsets.begin(), layout.com_offsets.end()));
+}
+
 }  // namespace
 
 TrainingResult Train(const TrainingOptions& options) {
@@ -295,43 +300,38 @@ TrainingResult Train(const TrainingOptions& options) {
   const std::string checkpoint = options.output + ".ckpt";
   int first_epoch = 0;
   if (options.resume && std::filesystem::exists(checkpoint)) {
+    auto refuse = [&](const std::string& why) {
+      throw std::runtime_error("cannot resume from " + checkpoint +
+                               ": it does not match this preset and these options (" + why +
+                               "); train again without --resume, or with the options it was "
+                               "started with");
+    };
+    // Module::load takes the checkpoint's tensor shapes as they are, so a
+    // checkpoint of another architecture would load silently: compare.
+    std::vector<std::vector<int64_t>> shapes;
+    for (const auto& p : impl->network->named_parameters())
+      shapes.push_back(p.value().sizes().vec());
+    torch::Tensor offsets, epoch;
     try {
-      // Module::load takes the checkpoint's tensor shapes as they are, so a
-      // checkpoint of another architecture would load silently: compare.
-      std::vector<std::vector<int64_t>> shapes;
-      for (const auto& p : impl->network->named_parameters())
-        shapes.push_back(p.value().sizes().vec());
       torch::serialize::InputArchive archive;
       archive.load_from(checkpoint);
       impl->network->load(archive);
-      size_t i = 0;
-      for (const auto& p : impl->network->named_parameters()) {
-        if (i >= shapes.size() || p.value().sizes().vec() != shapes[i++]) {
-          throw c10::Error({__func__, __FILE__, static_cast<uint32_t>(__LINE__)},
-                           "parameter " + p.key() + " has another shape");
-        }
-      }
       torch::serialize::InputArchive optimizer_archive;
       archive.read("optimizer", optimizer_archive);
       optimizer->load(optimizer_archive);
-      torch::Tensor offsets;
       archive.read("com_offsets", offsets);
-      const std::vector<int64_t> expected(layout.com_offsets.begin(), layout.com_offsets.end());
-      if (offsets.numel() != static_cast<int64_t>(expected.size()) ||
-          !torch::equal(offsets, torch::tensor(expected))) {
-        throw c10::Error({__func__, __FILE__, static_cast<uint32_t>(__LINE__)},
-                         "it reads other COM samples ahead");
-      }
-      torch::Tensor epoch;
       archive.read("epoch", epoch);
-      first_epoch = epoch.item<int>();
     } catch (const c10::Error& e) {
-      throw std::runtime_error("cannot resume from " + checkpoint +
-                               ": it does not match this preset and these options (" +
-                               e.what_without_backtrace() +
-                               "); train again without --resume, or with the options it was "
-                               "started with");
+      refuse(e.what_without_backtrace());
     }
+    size_t i = 0;
+    for (const auto& p : impl->network->named_parameters()) {
+      if (i >= shapes.size() || p.value().sizes().vec() != shapes[i++]) {
+        refuse("parameter " + p.key() + " has another shape");
+      }
+    }
+    if (!torch::equal(offsets, OffsetsTensor(layout))) refuse("it reads other COM samples ahead");
+    first_epoch = epoch.item<int>();
     log("resuming from " + checkpoint + " after epoch " + std::to_string(first_epoch));
   }
 
@@ -507,8 +507,7 @@ TrainingResult Train(const TrainingOptions& options) {
     optimizer->save(optimizer_archive);
     archive.write("optimizer", optimizer_archive);
     archive.write("epoch", torch::tensor(epoch + 1));
-    archive.write("com_offsets", torch::tensor(std::vector<int64_t>(layout.com_offsets.begin(),
-                                                                    layout.com_offsets.end())));
+    archive.write("com_offsets", OffsetsTensor(layout));
     archive.save_to(checkpoint);
     // Save through a temporary Model view of the same impl.
     auto view = ModelImpl::MakeModel(std::make_unique<ModelImpl>(*impl));
