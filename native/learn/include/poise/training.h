@@ -31,7 +31,8 @@ struct TrainingOptions {
   // losses: the horizontal motion of each foot's ankle and toe tip from the
   // last history frame to the prediction, where the capture has that foot
   // planted. Measured (docs/results.md): at 1 it cut foot skating by a third
-  // and cost 11.6 deg of joint angle; at 0.1 it was worse on every count.
+  // and cost 11.6 deg of joint angle; 0.1 is better on held-out pose (14.2
+  // against 15.1 deg) but mixed by category and not yet fully evaluated.
   double skate_loss_weight = 0;
   bool rollout = true;
   bool crouch_variants = true;
