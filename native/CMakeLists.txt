@@ -16,6 +16,9 @@ add_library(poise_core STATIC
   src/rig_bvh.cpp
   src/clip_ops.cpp
   src/motion_metrics.cpp
+  src/gait_metrics.cpp
+  src/path_filter.cpp
+  src/keyed_path.cpp
   src/leg_ik.cpp
   src/foot_planting.cpp
 )
@@ -39,14 +42,19 @@ if(POISE_WITH_TORCH)
     cli/command_train.cpp
     cli/command_generate.cpp
     cli/command_eval.cpp
+    cli/command_reference.cpp
     cli/default_model.cpp
     cli/com_csv.cpp
   )
   target_compile_definitions(poise PRIVATE POISE_WITH_TORCH
-    POISE_SOURCE_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
+    POISE_SOURCE_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
+    POISE_SOURCE_PATHS="${PROJECT_SOURCE_DIR}/native/paths")
   target_link_libraries(poise PRIVATE poise_learn)
   # `cmake --install build` puts the CLI on the PATH with the model beside it.
-  install(FILES ${PROJECT_SOURCE_DIR}/models/poise_default.pmdl DESTINATION share/poise)
+  install(FILES ${PROJECT_SOURCE_DIR}/models/poise_default.pmdl
+                ${PROJECT_SOURCE_DIR}/native/paths/suite.json
+                ${PROJECT_SOURCE_DIR}/native/paths/gait_reference.json
+          DESTINATION share/poise)
 endif()
 install(TARGETS poise RUNTIME DESTINATION bin)
 

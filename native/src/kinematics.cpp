@@ -1,6 +1,7 @@
 #include "poise/kinematics.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace poise {
 
@@ -59,6 +60,13 @@ FootPoint LowestFootPoint(const RigGlobalPose& pose, int foot) {
 
 const Eigen::Vector3d& FootPointPosition(const RigGlobalPose& pose, int foot, FootPoint point) {
   return point == FootPoint::kToe ? pose.tail_positions[foot] : pose.joint_positions[foot];
+}
+
+double HeadingOf(const Eigen::Quaterniond& hips) {
+  const Eigen::Vector3d forward = hips * Eigen::Vector3d(0, -1, 0);
+  // Rz(yaw) * (0, -1, 0) = (sin yaw, -cos yaw, 0).
+  if (std::hypot(forward.x(), forward.y()) < 1e-9) return 0;
+  return std::atan2(forward.x(), -forward.y());
 }
 
 double LowestFootPointHeight(const RigGlobalPose& pose, int foot) {

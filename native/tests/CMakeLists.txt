@@ -24,6 +24,10 @@ poise_core_test(clip_ops_test clip_ops_test.cpp)
 poise_core_test(motion_metrics_test motion_metrics_test.cpp)
 poise_core_test(leg_ik_test leg_ik_test.cpp)
 poise_core_test(foot_planting_test foot_planting_test.cpp)
+poise_core_test(gait_metrics_test gait_metrics_test.cpp)
+poise_core_test(path_filter_test path_filter_test.cpp)
+target_compile_definitions(path_filter_test PRIVATE
+  POISE_SOURCE_PATHS="${PROJECT_SOURCE_DIR}/native/paths")
 poise_core_test(fixtures_test fixtures_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
 

@@ -36,6 +36,10 @@ const Eigen::Vector3d& FootPointPosition(const RigGlobalPose& pose, int foot, Fo
 // Height above z = 0 of the lowest point of a foot.
 double LowestFootPointHeight(const RigGlobalPose& pose, int foot);
 
+// Heading of a Hips world rotation on the floor: the yaw (radians, about Z)
+// of its forward axis, 0 when it faces -Y as the rig rests, pi/2 facing +X.
+double HeadingOf(const Eigen::Quaterniond& hips);
+
 // Same result, computed by recursion over the children of each joint.
 RigGlobalPose ForwardKinematicsRecursive(const RigSkeleton& skeleton, const RigPose& pose);
 
