@@ -62,6 +62,7 @@ add_custom_target(addon_zip
     -DMODULE_FILE=$<TARGET_FILE:_poise>
     -DBUILD_RECORD=${POISE_BUILD_RECORD}
     -DMODEL_FILE=${POISE_REPO_DIR}/models/poise_default.pmdl
+    -DREFERENCE_FILE=${POISE_REPO_DIR}/native/paths/gait_reference.json
     -DSTAGE_DIR=${CMAKE_CURRENT_BINARY_DIR}/zip_stage
     -DZIP_FILE=${POISE_ADDON_ZIP}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/make_zip.cmake

@@ -1,5 +1,6 @@
 # Packs the add-on zip (run by the addon_zip target with cmake -P).
-# Inputs: PACKAGE_DIR, MODULE_FILE, BUILD_RECORD, MODEL_FILE, STAGE_DIR, ZIP_FILE.
+# Inputs: PACKAGE_DIR, MODULE_FILE, BUILD_RECORD, MODEL_FILE, REFERENCE_FILE, STAGE_DIR,
+# ZIP_FILE.
 if(NOT EXISTS ${MODEL_FILE})
   message(FATAL_ERROR "addon_zip: the default model ${MODEL_FILE} is missing; "
                       "train or copy it there first (see README.md)")
@@ -12,7 +13,8 @@ file(GLOB _sources RELATIVE ${PACKAGE_DIR} ${PACKAGE_DIR}/*.py ${PACKAGE_DIR}/*.
 foreach(_file IN LISTS _sources)
   file(COPY ${PACKAGE_DIR}/${_file} DESTINATION ${STAGE_DIR}/poise)
 endforeach()
-file(COPY ${MODULE_FILE} ${BUILD_RECORD} DESTINATION ${STAGE_DIR}/poise)
+# The captured gait reference the panel's quality report compares with.
+file(COPY ${MODULE_FILE} ${BUILD_RECORD} ${REFERENCE_FILE} DESTINATION ${STAGE_DIR}/poise)
 file(COPY ${MODEL_FILE} DESTINATION ${STAGE_DIR}/poise/models)
 file(REMOVE ${ZIP_FILE})
 execute_process(

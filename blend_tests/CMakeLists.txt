@@ -30,6 +30,7 @@ poise_blend_test(blend_register test_register.py)
 poise_blend_test(blend_operator_errors test_operator_errors.py)
 poise_blend_test(blend_bake_scene test_bake_scene.py)
 poise_blend_test(blend_import_extract test_import_extract.py)
+poise_blend_test(blend_facing test_facing.py)
 if(TARGET addon_zip)
   # Installs into a scratch user scripts folder, never the user's own.
   set(_scripts ${CMAKE_CURRENT_BINARY_DIR}/user_scripts)

@@ -20,6 +20,7 @@ add_library(poise_core STATIC
   src/path_filter.cpp
   src/keyed_path.cpp
   src/leg_ik.cpp
+  src/com_constraint.cpp
   src/foot_planting.cpp
 )
 target_include_directories(poise_core PUBLIC include PRIVATE src)
@@ -43,6 +44,7 @@ if(POISE_WITH_TORCH)
     cli/command_generate.cpp
     cli/command_eval.cpp
     cli/command_reference.cpp
+    cli/gait_track.cpp
     cli/default_model.cpp
     cli/com_csv.cpp
   )

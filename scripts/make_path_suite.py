@@ -126,7 +126,7 @@ def turn_on_spot():
     for k in range(int(6 / KEY_STEP) + 1):
         t = k * KEY_STEP
         keys.append([t, 0.0, 0.0, 0.0, round(180 * smoothstep((t - 1.5) / 1.5), 3)])
-    return {"name": "turn_180_on_spot", "kind": "stand", "facing": True,
+    return {"name": "turn_180_on_spot", "kind": "turn", "facing": True,
             "description": "turn 180 degrees on the spot over 1.5 s", "keys": keys}
 
 

@@ -8,12 +8,15 @@ import bpy
 import numpy as np
 
 from .rig_armature import PoiseError, bone_path
+from . import rig_math
 from .rig_math import JOINTS
 
-_LINEAR = 1  # index of 'LINEAR' in Keyframe.interpolation
+_CONSTANT, _LINEAR = 0, 1  # indices in Keyframe.interpolation
+_ROTATION_PATHS = ("rotation_euler", "rotation_quaternion", "rotation_axis_angle",
+                   "delta_rotation_euler", "delta_rotation_quaternion")
 
 
-def write_fcurve(action, data_path, index, frames, values, group=None):
+def write_fcurve(action, data_path, index, frames, values, group=None, constant=False):
     fcurve = action.fcurves.new(data_path, index=index, action_group=group or "")
     count = len(frames)
     points = fcurve.keyframe_points
@@ -22,7 +25,8 @@ def write_fcurve(action, data_path, index, frames, values, group=None):
     co[0::2] = frames
     co[1::2] = values
     points.foreach_set("co", co)
-    points.foreach_set("interpolation", np.full(count, _LINEAR, dtype=np.int32))
+    points.foreach_set("interpolation",
+                       np.full(count, _CONSTANT if constant else _LINEAR, dtype=np.int32))
     fcurve.update()
     return fcurve
 
@@ -111,6 +115,62 @@ def sample_world_location(scene, obj, frames):
     return out
 
 
+def is_rotation_keyed(obj):
+    """True when the object's rotation is animated (an F-curve on any of its
+    rotation channels that is not muted)."""
+    anim = obj.animation_data
+    action = anim.action if anim else None
+    if action is None:
+        return False
+    return any(fc.data_path in _ROTATION_PATHS and not fc.mute for fc in action.fcurves)
+
+
+def sample_world_heading(scene, obj, frames):
+    """The world heading of `obj` (radians about Z, 0 facing -Y, pi/2 facing
+    +X) at (fractional) scene frames, (N,), unwrapped. Evaluated from the
+    F-curves when the object has no parent or constraint, else by stepping the
+    scene (the current frame is restored)."""
+    import mathutils
+
+    frames = np.asarray(frames, dtype=float)
+    out = np.empty(len(frames))
+    if not _needs_depsgraph(obj):
+        anim = obj.animation_data
+        curves = {(fc.data_path, fc.array_index): fc for fc in anim.action.fcurves
+                  if not fc.mute} if anim and anim.action else {}
+
+        def value(path, index, f):
+            fc = curves.get((path, index))
+            return fc.evaluate(f) if fc is not None else getattr(obj, path)[index]
+
+        for k, f in enumerate(frames):
+            mode = obj.rotation_mode
+            if mode == 'QUATERNION':
+                q = mathutils.Quaternion([value("rotation_quaternion", i, f) for i in range(4)])
+                m = q.normalized().to_matrix()
+            elif mode == 'AXIS_ANGLE':
+                a = [value("rotation_axis_angle", i, f) for i in range(4)]
+                m = mathutils.Matrix.Rotation(a[0], 3, mathutils.Vector(a[1:]).normalized())
+            else:
+                m = mathutils.Euler([value("rotation_euler", i, f) for i in range(3)],
+                                    mode).to_matrix()
+            if mode not in ('QUATERNION', 'AXIS_ANGLE'):
+                m = m @ mathutils.Euler([value("delta_rotation_euler", i, f)
+                                         for i in range(3)], mode).to_matrix()
+            out[k] = rig_math.heading_of_matrix(np.array(m))
+    else:
+        frame, subframe = scene.frame_current, scene.frame_subframe
+        try:
+            for k, f in enumerate(frames):
+                whole = int(np.floor(f))
+                scene.frame_set(whole, subframe=float(f - whole))
+                rotation = np.array(obj.matrix_world.to_3x3().normalized())
+                out[k] = rig_math.heading_of_matrix(rotation)
+        finally:
+            scene.frame_set(frame, subframe=subframe)
+    return np.unwrap(out)
+
+
 def write_location_keys(obj, frames, world_locations, action_name):
     """Replaces obj's location keys by keys at `frames` (obj must be unparented)."""
     if obj.parent is not None:
@@ -124,4 +184,17 @@ def write_location_keys(obj, frames, world_locations, action_name):
     values = np.asarray(world_locations) - np.asarray(obj.delta_location)
     for i in range(3):
         write_fcurve(action, "location", i, frames, values[:, i], "Object Transforms")
+    return action
+
+
+def write_heading_keys(obj, frames, headings):
+    """Replaces obj's rotation keys by Z rotation keys at `frames` (radians,
+    the heading); the object is set to XYZ Euler rotation, X and Y at 0."""
+    anim = obj.animation_data or obj.animation_data_create()
+    action = anim.action
+    for fc in [fc for fc in action.fcurves if fc.data_path in _ROTATION_PATHS]:
+        action.fcurves.remove(fc)
+    obj.rotation_mode = 'XYZ'
+    obj.rotation_euler = (0.0, 0.0, float(headings[0]))
+    write_fcurve(action, "rotation_euler", 2, frames, np.asarray(headings), "Object Transforms")
     return action

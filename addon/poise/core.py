@@ -19,6 +19,9 @@ from .rig_armature import PoiseError
 from .rig_math import JOINTS, RIG_FPS
 
 MODEL_NAME = "poise_default.pmdl"
+REFERENCE_NAME = "gait_reference.json"
+# The armature's animated properties that hold each foot's contact (0/1).
+CONTACT_PROPERTIES = ("poise_contact_left", "poise_contact_right")
 # Fewest scene frames a bake accepts.
 MIN_BAKE_FRAMES = 2
 
@@ -33,6 +36,20 @@ def default_model_path():
     if os.path.exists(packaged):
         return packaged
     return os.path.join(native.REPO_DIR, "models", MODEL_NAME)
+
+
+def gait_reference():
+    """The captured gait reference (native/paths/gait_reference.json, also in
+    the zip): {"skating_cm_s": {kind: cm/s}, "steps_per_m": [{speed_m_s,
+    steps_per_m}, ...]}, or None when it is missing."""
+    import json
+
+    for path in (os.path.join(native.PACKAGE_DIR, REFERENCE_NAME),
+                 os.path.join(native.REPO_DIR, "native", "paths", REFERENCE_NAME)):
+        if os.path.exists(path):
+            with open(path) as f:
+                return json.load(f)
+    return None
 
 
 def _native():
@@ -102,6 +119,26 @@ def _link(armature, empty):
 
 # --- Add COM rig ----------------------------------------------------------------------------
 
+def _new_com_empty(context, name):
+    """A COM empty (a sphere) with a child arrow that shows its facing: the
+    arrow points along the empty's -Y, the way the rig faces at rest, so
+    keying the empty's Z rotation visibly turns where the body will face."""
+    empty = bpy.data.objects.new(name, None)
+    empty.empty_display_type = 'SPHERE'
+    empty.empty_display_size = 0.08
+    empty.show_in_front = True
+    context.collection.objects.link(empty)
+    arrow = bpy.data.objects.new(name + "_facing", None)
+    arrow.empty_display_type = 'SINGLE_ARROW'
+    arrow.empty_display_size = 0.35
+    arrow.show_in_front = True
+    arrow.rotation_euler = (math.pi / 2, 0.0, 0.0)  # its +Z along the parent's -Y
+    arrow.parent = empty
+    arrow.hide_select = True
+    context.collection.objects.link(arrow)
+    return empty
+
+
 def add_com_rig(context, model_path="", name="PoiseRig", report=print_report):
     """Creates the rig armature (rest from the model) and its linked COM empty,
     placed at the 3D cursor. Returns (armature, empty)."""
@@ -123,12 +160,8 @@ def add_com_rig(context, model_path="", name="PoiseRig", report=print_report):
 
     armature = rig_armature.create_armature(context, name, offsets, end_offsets,
                                             location=tuple(cursor))
-    empty = bpy.data.objects.new(name + "_COM", None)
-    empty.empty_display_type = 'SPHERE'
-    empty.empty_display_size = 0.08
-    empty.show_in_front = True
+    empty = _new_com_empty(context, name + "_COM")
     empty.location = tuple(cursor + com)
-    context.collection.objects.link(empty)
     _link(armature, empty)
     for obj in context.view_layer.objects:
         obj.select_set(False)
@@ -196,6 +229,12 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     frames30 = start + np.arange(count30) * fps / RIG_FPS
     matrix = _matrix(armature)
     com30 = _to_local(matrix, action_io.sample_world_location(scene, empty, frames30))
+    # The facing: the empty's keyed rotation about Z, in armature space; not
+    # keyed, the body faces its direction of travel.
+    headings = None
+    if action_io.is_rotation_keyed(empty):
+        armature_yaw = rig_math.heading_of_matrix(rig_math.rotation_part(matrix))
+        headings = action_io.sample_world_heading(scene, empty, frames30) - armature_yaw
     seed_root = seed_rot = None
     if start_pose == 'CURRENT':
         seed_root, seed_rot = _seed_from_action(armature, rest, scene, start, model.history)
@@ -205,7 +244,7 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     try:
         result = module.generate(model, com30, seed_root, seed_rot,
                                  progress=lambda done, total: wm.progress_update(done),
-                                 foot_locking=foot_locking)
+                                 foot_locking=foot_locking, headings=headings)
     except (ValueError, RuntimeError) as e:
         raise PoiseError("Generation failed: %s" % e) from e
     finally:
@@ -220,15 +259,22 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     location, basis = rest.to_pose_bones(root, rotations)
     action = action_io.build_rig_action(armature.name + ".poise_bake", frames, location, basis)
     try:
+        # Each foot's contact (gait_metrics.h), one F-curve per foot on the
+        # armature's own properties, at the scene frames (the nearest 30 fps
+        # sample), stepped.
+        nearest = np.clip(np.rint((frames - start) * RIG_FPS / fps).astype(int), 0, count30 - 1)
+        contacts = np.asarray(result["contacts"])[nearest]
+        for side, prop in enumerate(CONTACT_PROPERTIES):
+            action_io.write_fcurve(action, '["%s"]' % prop, 0, frames,
+                                   contacts[:, side].astype(float), "Poise contacts",
+                                   constant=True)
         # Quality of what will be shown, at the scene frames.
         target = action_io.sample_world_location(scene, empty, frames)
         com = _to_world(matrix, module.center_of_mass(rest.offsets, rest.end_offsets, root,
                                                       rotations))
-        joints, tails = module.forward_kinematics(rest.offsets, rest.end_offsets, root,
-                                                  rotations)
-        tails_world = _to_world(matrix, tails)
         com_mean, com_max = quality.com_error_cm(com, target)
-        skate = quality.foot_skating_cm_per_s(tails_world, fps)
+        gait = result["gait"]
+        report_lines = quality.gait_report(gait, com30, gait_reference())
     except Exception:
         bpy.data.actions.remove(action)
         raise
@@ -237,6 +283,9 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     for pose_bone in armature.pose.bones:
         if pose_bone.rotation_mode != 'QUATERNION':
             pose_bone.rotation_mode = 'QUATERNION'
+    for prop in CONTACT_PROPERTIES:
+        if prop not in armature.keys():
+            armature[prop] = 0.0
     previous = action_io.assign_action(armature, action)
     seconds = time.perf_counter() - t0
     stats = armature.poise
@@ -245,26 +294,41 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     stats.bake_seconds = seconds
     stats.com_error_mean_cm = com_mean
     stats.com_error_max_cm = com_max
-    stats.foot_skate_cm_s = skate
+    stats.foot_skate_cm_s = _finite(gait["skating_cm_s"])
+    stats.steps = gait["contact_onsets"]
+    stats.steps_per_m = _finite(gait["steps_per_m"])
+    stats.swing_clearance_cm = _finite(gait["swing_clearance_cm"])
+    stats.lowest_foot_cm = gait["lowest_foot_cm"]
+    stats.facing_keyed = headings is not None
+    stats.quality_lines = "\n".join(report_lines)
     stats.bake_action = action.name
-    stats.clamped_com_frames = result["clamped_com_frames"]
-    if result["clamped_com_frames"]:
-        report('WARNING', "%d frame(s) of the COM path moved faster than the model accepts "
-               "and were clamped" % result["clamped_com_frames"])
+    # Clamped samples are at 30 fps; the user's frames are the scene's.
+    clamped = int(round(result["clamped_com_frames"] * fps / RIG_FPS))
+    stats.clamped_com_frames = clamped
+    if clamped:
+        report('WARNING', "about %d scene frame(s) of the COM path moved faster than the "
+               "model accepts (8 m/s) and were clamped" % clamped)
     if result["non_finite_frames"]:
         report('WARNING', "%d frame(s) could not be predicted and repeat the previous pose"
                % result["non_finite_frames"])
     report('INFO', "Baked %d frames into '%s' in %.2f s (COM error mean %.1f cm, max %.1f cm)%s"
            % (count, action.name, seconds, com_mean, com_max,
               "; previous action '%s' kept" % previous.name if previous else ""))
+    for line in report_lines:
+        report('INFO', line)
     return {
         "action": action, "previous_action": previous, "frames": count,
         "seconds": seconds, "com_error_mean_cm": com_mean, "com_error_max_cm": com_max,
-        "foot_skate_cm_s": skate, "frames_30fps": count30,
+        "foot_skate_cm_s": gait["skating_cm_s"], "gait": gait, "contacts": contacts,
+        "facing_keyed": headings is not None, "frames_30fps": count30,
         "com": com, "target": target,  # (N, 3) world, metres, at the scene frames
         "clamped_com_frames": result["clamped_com_frames"],
         "non_finite_frames": result["non_finite_frames"],
     }
+
+
+def _finite(value):
+    return float(value) if value is not None and math.isfinite(value) else 0.0
 
 
 # --- Extract COM ----------------------------------------------------------------------------
@@ -283,9 +347,22 @@ def armature_com_track(armature, frames):
     return _to_world(_matrix(armature), local)
 
 
+def armature_facing_track(armature, frames):
+    """World facing of the armature's action at `frames`, (N,) radians about Z
+    (0 facing -Y): the Hips heading smoothed as the model learned it."""
+    module = _native()
+    rest = rig_armature.RestFrame(armature)
+    location, basis = rig_armature.read_pose_track(armature, armature.animation_data.action,
+                                                   frames)
+    root, rotations = rest.from_pose_bones(location, basis)
+    local = module.facing_headings(rest.offsets, rest.end_offsets, root, rotations)
+    return local + rig_math.heading_of_matrix(rig_math.rotation_part(_matrix(armature)))
+
+
 def extract_com(context, armature=None, report=print_report):
     """Writes the COM of the armature's action as location keys on its COM
-    empty (created and linked when missing). Returns the empty."""
+    empty (created and linked when missing), and its facing as Z rotation
+    keys, so that a re-bake keeps both. Returns the empty."""
     if armature is None:
         armature, _ = find_rig(context.active_object)
     rig_armature.check_rig(armature)
@@ -299,16 +376,14 @@ def extract_com(context, armature=None, report=print_report):
     empty = armature.poise.com_empty
     if empty is not None and empty.parent is not None:
         raise PoiseError("COM empty '%s' has a parent: clear it (Alt+P) first" % empty.name)
+    headings = armature_facing_track(armature, frames)
     created = empty is None
     if created:
-        empty = bpy.data.objects.new(armature.name + "_COM", None)
-        empty.empty_display_type = 'SPHERE'
-        empty.empty_display_size = 0.08
-        empty.show_in_front = True
-        context.collection.objects.link(empty)
+        empty = _new_com_empty(context, armature.name + "_COM")
         _link(armature, empty)
     action_io.write_location_keys(empty, frames, com, empty.name + "Action")
-    report('INFO', "%s COM empty '%s' with %d keys (frames %d-%d)"
+    action_io.write_heading_keys(empty, frames, headings)
+    report('INFO', "%s COM empty '%s' with %d location and facing keys (frames %d-%d)"
            % ("Created" if created else "Updated", empty.name, len(frames), frames[0],
               frames[-1]))
     return empty

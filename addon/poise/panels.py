@@ -53,7 +53,10 @@ class POISE_PT_main(bpy.types.Panel):
             col.label(text="%d frames in %.2f s" % (stats.bake_frames, stats.bake_seconds))
             col.label(text="COM error: mean %.1f cm, max %.1f cm"
                       % (stats.com_error_mean_cm, stats.com_error_max_cm))
-            col.label(text="Foot skating: %.1f cm/s" % stats.foot_skate_cm_s)
+            for line in stats.quality_lines.splitlines():
+                col.label(text=line)
+            facing = "keyed rotation" if stats.facing_keyed else "direction of travel"
+            col.label(text="Facing: %s" % facing)
             if stats.clamped_com_frames:
                 col.label(text="%d COM frames clamped" % stats.clamped_com_frames,
                           icon='ERROR')

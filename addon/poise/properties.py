@@ -36,7 +36,15 @@ class PoiseObjectSettings(bpy.types.PropertyGroup):
     bake_seconds: FloatProperty(name="Time", unit='TIME_ABSOLUTE')
     com_error_mean_cm: FloatProperty(name="COM error mean (cm)")
     com_error_max_cm: FloatProperty(name="COM error max (cm)")
-    foot_skate_cm_s: FloatProperty(name="Foot skating (cm/s)")
+    foot_skate_cm_s: FloatProperty(name="Foot skating (cm/s)",
+                                   description="Over the frames a foot is on the floor")
+    steps: IntProperty(name="Steps")
+    steps_per_m: FloatProperty(name="Steps per metre")
+    swing_clearance_cm: FloatProperty(name="Swing clearance (cm)")
+    lowest_foot_cm: FloatProperty(name="Lowest foot (cm)")
+    facing_keyed: BoolProperty(name="Facing keyed",
+                               description="The COM empty's rotation set the facing")
+    quality_lines: StringProperty(name="Quality", description="The last bake's report")
     clamped_com_frames: IntProperty(name="Clamped COM frames")
     bake_action: StringProperty(name="Action")
 

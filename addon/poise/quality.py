@@ -1,11 +1,15 @@
-"""How good a bake is: COM tracking error and foot skating (numpy only)."""
+"""How good a bake is, in words an animator can judge: COM tracking, and the
+gait measures of the core (gait_metrics.h: skating over contact frames, steps
+per metre, swing clearance, lowest foot) against what captured motion
+measures (native/paths/gait_reference.json). numpy only."""
+
+import math
 
 import numpy as np
 
-from .rig_math import FEET
-
-# A foot counts as planted while its toe tip is this close to the floor (m).
-CONTACT_HEIGHT = 0.03
+RIG_FPS = 30.0
+# The COM moves when it is faster than this (m/s), as in gait_metrics.h.
+MOVING_SPEED = 0.15
 
 
 def com_error_cm(com, target):
@@ -14,25 +18,47 @@ def com_error_cm(com, target):
     return float(d.mean() * 100.0), float(d.max() * 100.0)
 
 
-def foot_skating_cm_per_s(tails, fps, floor=0.0):
-    """Mean horizontal speed (cm/s) of the toe tips while they are planted:
-    over pairs of consecutive frames where the toe is below floor +
-    CONTACT_HEIGHT in both. 0 when a foot is never planted. tails (N, 15, 3)
-    in world space, Z up."""
-    tails = np.asarray(tails)
-    speeds = []
-    for foot in FEET:
-        toe = tails[:, foot]
-        low = toe[:, 2] < floor + CONTACT_HEIGHT
-        both = low[1:] & low[:-1]
-        step = np.linalg.norm(np.diff(toe[:, :2], axis=0), axis=-1)
-        speeds.append(step[both] * fps)
-    speeds = np.concatenate(speeds)
-    return float(speeds.mean() * 100.0) if len(speeds) else 0.0
+def moving_speed(com30):
+    """Mean horizontal COM speed (m/s) over the frames where it moves, 30 fps."""
+    com30 = np.asarray(com30, dtype=float)
+    if len(com30) < 3:
+        return 0.0
+    speed = np.linalg.norm(com30[2:, :2] - com30[:-2, :2], axis=1) * RIG_FPS / 2
+    moving = speed[speed > MOVING_SPEED]
+    return float(moving.mean()) if len(moving) else 0.0
 
 
-def lowest_foot_height(joints, tails):
-    """Per frame, the lowest of the feet's joints and toe tips (N,), metres."""
-    points = np.concatenate([np.asarray(joints)[:, list(FEET)], np.asarray(tails)[:, list(FEET)]],
-                            axis=1)
-    return points[:, :, 2].min(axis=1)
+def steps_reference(reference, speed):
+    """Captured steps per metre at `speed` (None beyond the captured speeds)."""
+    bins = (reference or {}).get("steps_per_m", [])
+    if not bins or speed > bins[-1]["speed_m_s"] + 0.3:
+        return None
+    return float(np.interp(speed, [b["speed_m_s"] for b in bins],
+                           [b["steps_per_m"] for b in bins]))
+
+
+def _number(value, fmt):
+    return fmt % value if value is not None and math.isfinite(value) else "-"
+
+
+def gait_report(gait, com30, reference):
+    """Short lines for the panel and the operator's report."""
+    walk = ((reference or {}).get("skating_cm_s") or {}).get("walk")
+    speed = moving_speed(com30)
+    lines = []
+    skate = "Skating %s cm/s" % _number(gait["skating_cm_s"], "%.0f")
+    if walk is not None:
+        skate += " (capture %.0f)" % walk
+    lines.append(skate)
+    if speed > 0:
+        per_metre = _number(gait["steps_per_m"], "%.1f")
+        steps = "Steps %d, %s per m" % (gait["contact_onsets"], per_metre)
+        ref = steps_reference(reference, speed)
+        if ref is not None:
+            steps += " (capture %.1f)" % ref
+        lines.append(steps)
+        lines.append("Swing clearance %s cm" % _number(gait["swing_clearance_cm"], "%.0f"))
+    else:
+        lines.append("Standing: foot motion %.1f cm/s" % gait["foot_motion_cm_s"])
+    lines.append("Lowest foot %.1f cm" % gait["lowest_foot_cm"])
+    return lines

@@ -57,6 +57,20 @@ def com_of_bones(heads, tails):
     return np.tensordot(mid, masses, axes=([-2], [0])) / masses.sum()
 
 
+def rotation_part(matrix):
+    """The 3x3 rotation of a 4x4 (or 3x3) object matrix, scale removed."""
+    m = np.asarray(matrix, dtype=float)[:3, :3]
+    return m / np.linalg.norm(m, axis=0, keepdims=True)
+
+
+def heading_of_matrix(rotation):
+    """Heading (radians about Z, 0 facing -Y, pi/2 facing +X) of a 3x3
+    rotation: where it turns the rig's rest forward, -Y (kinematics.h
+    HeadingOf)."""
+    forward = -np.asarray(rotation, dtype=float)[:3, 1]
+    return float(np.arctan2(forward[0], -forward[1]))
+
+
 def qmul(a, b):
     """Hamilton product of quaternion arrays (..., 4), broadcasting."""
     aw, ax, ay, az = np.moveaxis(np.asarray(a, dtype=float), -1, 0)

@@ -8,7 +8,7 @@
 
 namespace poise::cli {
 
-std::vector<Eigen::Vector3d> ReadComCsv(const std::string& path) {
+ComCsv ReadComCsv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the COM file");
   std::string line;
@@ -16,10 +16,16 @@ std::vector<Eigen::Vector3d> ReadComCsv(const std::string& path) {
   if (!std::getline(in, line))
     throw std::runtime_error(path + ": empty file, expected header frame,x,y,z");
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "frame,x,y,z") {
-    throw std::runtime_error(path + ":1: expected the header 'frame,x,y,z', got '" + line + "'");
+  if (line != "frame,x,y,z" && line != "frame,x,y,z,heading") {
+    throw std::runtime_error(path +
+                             ":1: expected the header 'frame,x,y,z' or "
+                             "'frame,x,y,z,heading', got '" +
+                             line + "'");
   }
-  std::vector<Eigen::Vector3d> path_points;
+  const int columns = line == "frame,x,y,z" ? 4 : 5;
+  const std::string names = columns == 4 ? "frame,x,y,z" : "frame,x,y,z,heading";
+  ComCsv out;
+  std::vector<Eigen::Vector3d>& path_points = out.com;
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -27,10 +33,13 @@ std::vector<Eigen::Vector3d> ReadComCsv(const std::string& path) {
     const std::string where = path + ":" + std::to_string(line_number) + ": ";
     std::stringstream row(line);
     std::string cell;
-    double values[4];
+    double values[5];
     int count = 0;
     while (std::getline(row, cell, ',')) {
-      if (count == 4) throw std::runtime_error(where + "expected 4 values (frame,x,y,z), got more");
+      if (count == columns) {
+        throw std::runtime_error(where + "expected " + std::to_string(columns) + " values (" +
+                                 names + "), got more");
+      }
       char* end = nullptr;
       values[count] = std::strtod(cell.c_str(), &end);
       if (cell.empty() || *end != '\0')
@@ -39,18 +48,19 @@ std::vector<Eigen::Vector3d> ReadComCsv(const std::string& path) {
         throw std::runtime_error(where + "'" + cell + "' is not finite");
       ++count;
     }
-    if (count != 4)
-      throw std::runtime_error(where + "expected 4 values (frame,x,y,z), got " +
-                               std::to_string(count));
+    if (count != columns)
+      throw std::runtime_error(where + "expected " + std::to_string(columns) + " values (" + names +
+                               "), got " + std::to_string(count));
     if (static_cast<long>(values[0]) != static_cast<long>(path_points.size())) {
       throw std::runtime_error(where + "expected frame " + std::to_string(path_points.size()) +
                                ", got " + std::to_string(static_cast<long>(values[0])) +
                                " (one row per frame, from 0, at 30 fps)");
     }
     path_points.emplace_back(values[1], values[2], values[3]);
+    if (columns == 5) out.headings.push_back(values[4]);
   }
   if (path_points.empty()) throw std::runtime_error(path + ": no COM rows");
-  return path_points;
+  return out;
 }
 
 }  // namespace poise::cli

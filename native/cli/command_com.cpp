@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
+#include "poise/path_filter.h"
 #include "report_format.h"
 #ifdef POISE_WITH_TORCH
 #include "default_model.h"
@@ -17,7 +18,8 @@ namespace poise::cli {
 void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
   CLI::App* app = root.add_subcommand("com",
                                       "Write the rig's centre of mass per frame (30 fps) as CSV: "
-                                      "frame,x,y,z in metres, Blender axes (Z up), floor at z = 0");
+                                      "frame,x,y,z in metres, Blender axes (Z up), floor at z = 0, "
+                                      "and heading: the facing, radians (0 facing -Y)");
   struct Args {
     std::string input, output, model_body;
     SourceOptions source;
@@ -49,13 +51,14 @@ void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
          const double floor = FloorHeight(result.clip);
          PutOnFloor(&result.clip);
          const auto track = CenterOfMassTrack(result.clip);
+         const auto headings = FacingHeadings(result.clip);
          std::unique_ptr<FILE, int (*)(FILE*)> out(std::fopen(args->output.c_str(), "w"),
                                                    std::fclose);
          if (!out) throw std::runtime_error(args->output + ": cannot open for writing");
-         std::fprintf(out.get(), "frame,x,y,z\n");
+         std::fprintf(out.get(), "frame,x,y,z,heading\n");
          for (size_t f = 0; f < track.size(); ++f) {
-           std::fprintf(out.get(), "%zu,%.6f,%.6f,%.6f\n", f, track[f].x(), track[f].y(),
-                        track[f].z());
+           std::fprintf(out.get(), "%zu,%.6f,%.6f,%.6f,%.6f\n", f, track[f].x(), track[f].y(),
+                        track[f].z(), headings[f]);
          }
          if (std::ferror(out.get())) throw std::runtime_error(args->output + ": write failed");
          std::cerr << "wrote " << args->output << " (" << track.size()

@@ -6,8 +6,12 @@
 
 #include "commands.h"
 #include "default_model.h"
+#include "gait_track.h"
 #include "poise/bvh_files.h"
 #include "poise/evaluation.h"
+#include "poise/gait_evaluation.h"
+#include "poise/keyed_path.h"
+#include "poise/rig_bvh.h"
 
 namespace poise::cli {
 namespace {
@@ -36,14 +40,36 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
                                       "Generate from each clip's COM and compare with the clip "
                                       "(teacher-forced and autoregressive)");
   struct Args {
-    std::string model, paper_model, json;
+    std::string model, paper_model, json, paths, reference, tracks;
     std::vector<std::string> inputs, baseline_data;
-    bool held_out_only = false, ablations = false;
+    std::vector<std::string> settings{"teacher", "autoregressive", "standing", "standing-keyed"};
+    bool held_out_only = false, ablations = false, facing = false, network_facing = false;
   };
   auto a = std::make_shared<Args>();
   app->add_option("FILES_OR_DIRS", a->inputs, "BVH clips or folders to evaluate")
-      ->required()
       ->check(CLI::ExistingPath);
+  app->add_option("--paths", a->paths,
+                  "generate the keyed path suite (default: the shipped one) from standing and "
+                  "check the gait bars, instead of clips")
+      ->expected(0, 1)
+      ->default_str("");
+  app->add_option("--reference", a->reference,
+                  "captured gait reference for the bars (default: the shipped one; write one "
+                  "with `poise reference`)");
+  app->add_option("--tracks", a->tracks,
+                  "with --paths: write each generated path (the first method's) as DIR/NAME.bvh "
+                  "and DIR/NAME.csv (per frame: time, COM, both feet's foot points, contacts)");
+  app->add_option("--settings", a->settings,
+                  "clip settings, comma-separated: teacher, autoregressive, standing, "
+                  "standing-keyed (default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"teacher", "autoregressive", "standing", "standing-keyed"}));
+  app->add_flag("--facing", a->facing,
+                "also run the model given the capture's facing (\"+facing\"), as a keyed "
+                "rotation of the COM empty gives it");
+  app->add_flag("--network-facing", a->network_facing,
+                "also run the model with no facing at all, the network choosing it "
+                "(\"network facing\"; the default faces the direction of travel)");
   app->add_option("--model", a->model, "model to evaluate (default: the shipped model)");
   app->add_option("--paper-model", a->paper_model,
                   "a `paper` preset model to compare in the same run");
@@ -56,12 +82,77 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
                 "also run the model with foot locking, without the COM constraint, without "
                 "smoothing, with foot planting and with the constrained pose fed back");
   commands->push_back(
-      {app, [a] {
+      {app, [a, app] {
          std::shared_ptr<const Model> model =
              Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
+         if (app->count("--paths") > 0) {
+           const std::string suite_path = a->paths.empty() ? DefaultPathSuite() : a->paths;
+           const std::vector<KeyedPath> suite = LoadPathSuite(suite_path);
+           const GaitReference reference =
+               LoadGaitReference(a->reference.empty() ? DefaultGaitReference() : a->reference);
+           std::vector<PathScore> scores;
+           const std::string name = model->preset() == "paper" ? "paper" : "poise";
+           std::cerr << "path suite " << suite_path << ": " << suite.size() << " paths\n";
+           std::vector<RigClip> clips;
+           for (const PathScore& s : EvaluatePathSuite(model, name, suite, reference, {}, &clips))
+             scores.push_back(s);
+           if (!a->tracks.empty()) {
+             std::filesystem::create_directories(a->tracks);
+             for (size_t i = 0; i < suite.size(); ++i) {
+               const std::string base = a->tracks + "/" + suite[i].name;
+               WriteBvh(RigClipToBvh(clips[i], LengthUnit::kCentimetre), base + ".bvh");
+               WriteGaitTrack(clips[i], base + ".csv");
+             }
+             std::cerr << "wrote " << suite.size() << " tracks to " << a->tracks << "\n";
+           }
+           if (a->ablations) {
+             GeneratorOptions planted;
+             planted.foot_planting = !GeneratorOptions().foot_planting;
+             for (const PathScore& s : EvaluatePathSuite(
+                      model, name + (planted.foot_planting ? " +foot-plant" : " no foot-plant"),
+                      suite, reference, planted))
+               scores.push_back(s);
+             GeneratorOptions hard;
+             hard.hold_low_frequency_com = false;
+             for (const PathScore& s :
+                  EvaluatePathSuite(model, name + " hard COM", suite, reference, hard))
+               scores.push_back(s);
+           }
+           if (a->network_facing) {
+             GeneratorOptions network;
+             network.facing = FacingMode::kNetwork;
+             for (const PathScore& s :
+                  EvaluatePathSuite(model, name + " network facing", suite, reference, network))
+               scores.push_back(s);
+           }
+           if (!a->paper_model.empty()) {
+             auto paper = Model::Load(a->paper_model);
+             for (const PathScore& s : EvaluatePathSuite(paper, "paper", suite, reference))
+               scores.push_back(s);
+           }
+           std::cout << PathScoreTable(scores);
+           if (!a->json.empty()) {
+             std::ofstream out(a->json);
+             out << PathScoresJson(scores);
+             if (!out) throw std::runtime_error(a->json + ": cannot write");
+           }
+           int met = 0;
+           for (const PathScore& s : scores) met += s.pass();
+           std::cerr << met << " of " << scores.size() << " path runs meet every bar\n";
+           return;
+         }
+         if (a->inputs.empty()) {
+           throw std::runtime_error("give BVH clips or folders to evaluate, or --paths");
+         }
          const std::vector<std::string> held_out = model->validation_clips();
          std::vector<std::unique_ptr<Method>> methods;
          methods.push_back(MakeModelMethod(model, model->preset() == "paper" ? "paper" : "poise"));
+         if (a->facing) methods.push_back(MakeModelMethod(model, "poise +facing", {}, true));
+         if (a->network_facing) {
+           GeneratorOptions network;
+           network.facing = FacingMode::kNetwork;
+           methods.push_back(MakeModelMethod(model, "poise network facing", network));
+         }
          if (a->ablations) {
            GeneratorOptions lock;
            lock.foot_locking = true;
@@ -114,8 +205,14 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
          for (size_t i = 0; i < files.size(); ++i) {
            std::cerr << "[" << i + 1 << "/" << files.size() << "] " << files[i] << "\n";
            for (const auto& method : methods) {
-             for (bool teacher : {true, false})
-               scores.push_back(ScoreClip(*method, files[i], teacher));
+             for (const std::string& name : a->settings) {
+               EvalSetting setting = EvalSetting::kTeacher;
+               for (EvalSetting s : {EvalSetting::kTeacher, EvalSetting::kAutoregressive,
+                                     EvalSetting::kStanding, EvalSetting::kStandingKeyed}) {
+                 if (name == EvalSettingName(s)) setting = s;
+               }
+               scores.push_back(ScoreClip(*method, files[i], setting));
+             }
            }
          }
          std::cout << ScoreTables(scores);

@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "default_model.h"
 #include "poise/clip_ops.h"
+#include "poise/gait_metrics.h"
 #include "poise/motion_generator.h"
 #include "poise/motion_metrics.h"
 #include "poise/rig_bvh.h"
@@ -20,7 +21,9 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
     double smoothing = GeneratorOptions().smoothing_frames;
   };
   auto a = std::make_shared<Args>();
-  app->add_option("--com", a->com, "COM path: frame,x,y,z (30 fps, metres, Z up)")
+  app->add_option("--com", a->com,
+                  "COM path: frame,x,y,z[,heading] (30 fps, metres, Z up; heading: the facing, "
+                  "radians, 0 facing -Y; without it the body faces its travel)")
       ->required()
       ->check(CLI::ExistingFile);
   app->add_option("-o,--output", a->output, "rig BVH to write")->required();
@@ -45,7 +48,8 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
       {app, [a] {
          const std::shared_ptr<const Model> model =
              Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
-         const std::vector<Eigen::Vector3d> com = ReadComCsv(a->com);
+         const ComCsv csv = ReadComCsv(a->com);
+         const std::vector<Eigen::Vector3d>& com = csv.com;
          GeneratorOptions options;
          options.foot_locking = a->foot_locking;
          options.smoothing_frames = a->smoothing;
@@ -68,16 +72,22 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
              const int h = std::min(model->history(), seed_clip.frame_count());
              seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
            }
-           out.poses = GenerateMotion(model, com, seed, options, {}, &stats);
+           out.poses = GenerateMotion(model, com, csv.headings, seed, options, {}, &stats);
          }
          WriteBvh(RigClipToBvh(out, *ParseLengthUnit(a->units)), a->output);
          double mean = 0, max = 0;
          ComTrackingError(out, com, &mean, &max);
+         const GaitMeasures gait = MeasureGait(out);
          std::cerr << "wrote " << a->output << ": " << out.frame_count()
                    << " frames; COM tracking mean " << mean * 100 << " cm, max " << max * 100
-                   << " cm; foot skating " << FootSkatingCmPerS(out) << " cm/s; "
-                   << stats.clamped_com_frames << " COM jumps clamped, " << stats.non_finite_frames
-                   << " non-finite predictions replaced\n";
+                   << " cm; foot skating " << gait.skating_cm_s << " cm/s over contact frames, "
+                   << gait.contact_onsets << " steps (" << gait.steps_per_m
+                   << " per metre), swing clearance " << gait.swing_clearance_cm
+                   << " cm, lowest foot " << gait.lowest_foot_cm << " cm; "
+                   << (csv.headings.empty() ? "facing its travel"
+                                            : "facing from the heading column")
+                   << "; " << stats.clamped_com_frames << " COM jumps clamped, "
+                   << stats.non_finite_frames << " non-finite predictions replaced\n";
        }});
 }
 

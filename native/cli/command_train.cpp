@@ -39,6 +39,10 @@ void AddTrainCommand(CLI::App& root, std::vector<Command>* commands) {
                 "ablation: train the poise preset on captured histories only");
   app->add_flag("!--no-crouch-variants", o->crouch_variants,
                 "ablation: no synthetic crouch variants in the data set");
+  app->add_option(
+      "--hold-out", o->hold_out,
+      "keep every clip whose path contains this text out of training (a subject or "
+      "a skeleton family, e.g. cmu_subject69/), to measure unseen subjects; repeatable");
   app->add_flag("--resume", o->resume, "continue from OUTPUT.ckpt");
   app->add_flag("-q,--quiet", o->quiet, "no progress output");
   commands->push_back({app, [o] {

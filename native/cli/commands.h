@@ -25,6 +25,7 @@ void AddFidelityCommand(CLI::App& root, std::vector<Command>* commands);
 void AddTrainCommand(CLI::App& root, std::vector<Command>* commands);
 void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands);
 void AddEvalCommand(CLI::App& root, std::vector<Command>* commands);
+void AddReferenceCommand(CLI::App& root, std::vector<Command>* commands);
 #endif
 
 // Options every command that reads a source clip shares.

@@ -9,4 +9,9 @@ namespace poise::cli {
 // binary (../share/poise/), else the one in the source tree.
 std::string DefaultModelPath();
 
+// The keyed path suite and the captured gait reference beside it, found the
+// same way (share/poise/ beside the binary, else native/paths/ in the source).
+std::string DefaultPathSuite();
+std::string DefaultGaitReference();
+
 }  // namespace poise::cli

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   AddTrainCommand(app, &commands);
   AddGenerateCommand(app, &commands);
   AddEvalCommand(app, &commands);
+  AddReferenceCommand(app, &commands);
 #endif
   try {
     app.parse(argc, argv);

@@ -11,6 +11,8 @@ add_library(poise_learn STATIC
   src/crouch_variant.cpp
   src/torch_kinematics.cpp
   src/rollout_tracks.cpp
+  src/gait_phase.cpp
+  src/gait_evaluation.cpp
 )
 target_include_directories(poise_learn PUBLIC include PRIVATE src)
 target_link_libraries(poise_learn PUBLIC poise_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
@@ -24,4 +26,12 @@ if(POISE_WITH_TESTS)
   target_compile_definitions(learn_test PRIVATE
     POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures")
   gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 120)
+
+  add_executable(gait_test tests/gait_test.cpp)
+  target_link_libraries(gait_test PRIVATE poise_learn GTest::gtest GTest::gtest_main)
+  target_include_directories(gait_test PRIVATE src)
+  target_compile_definitions(gait_test PRIVATE
+    POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
+    POISE_GAIT_REFERENCE="${PROJECT_SOURCE_DIR}/native/paths/gait_reference.json")
+  gtest_discover_tests(gait_test DISCOVERY_TIMEOUT 120)
 endif()

@@ -24,10 +24,12 @@
 
 #include "poise/bvh.h"
 #include "poise/center_of_mass.h"
+#include "poise/gait_metrics.h"
 #include "poise/joint_map.h"
 #include "poise/kinematics.h"
 #include "poise/model.h"
 #include "poise/motion_generator.h"
+#include "poise/path_filter.h"
 #include "poise/retarget.h"
 #include "poise/rig.h"
 #include "poise/units.h"
@@ -182,9 +184,38 @@ std::pair<Array, Array> PosesToArrays(const std::vector<RigPose>& poses) {
   return {root, rotations};
 }
 
-py::dict Generate(const std::shared_ptr<Model>& model, const Array& com,
-                  const std::optional<Array>& seed_root, const std::optional<Array>& seed_rotations,
-                  const py::object& progress, bool foot_locking) {
+py::dict GaitDict(const GaitMeasures& g) {
+  py::dict d;
+  d["skating_cm_s"] = g.skating_cm_s;
+  d["contact_onsets"] = g.contact_onsets;
+  d["com_travel_m"] = g.com_travel_m;
+  d["mean_speed_m_s"] = g.mean_speed_m_s;
+  d["steps_per_m"] = g.steps_per_m;
+  d["swing_clearance_cm"] = g.swing_clearance_cm;
+  d["lowest_foot_cm"] = g.lowest_foot_cm;
+  d["first_step_s"] = g.first_step_s;
+  d["foot_motion_cm_s"] = g.foot_motion_cm_s;
+  d["heading_change_deg"] = g.heading_change_deg;
+  return d;
+}
+
+// Per frame (N, 2) booleans: left, right foot in contact (gait_metrics.h).
+py::array_t<bool> ContactsArray(const RigClip& clip) {
+  const auto contacts = GaitContacts(clip);
+  py::array_t<bool> out({static_cast<py::ssize_t>(contacts.size()), py::ssize_t{2}});
+  auto o = out.mutable_unchecked<2>();
+  for (size_t f = 0; f < contacts.size(); ++f) {
+    o(f, 0) = contacts[f][0];
+    o(f, 1) = contacts[f][1];
+  }
+  return out;
+}
+
+py::dict Generate(
+    const std::shared_ptr<Model>& model, const Array& com, const std::optional<Array>& seed_root,
+    const std::optional<Array>& seed_rotations, const py::object& progress, bool foot_locking,
+    const std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>>&
+        headings_in) {
   if (!model) throw std::invalid_argument("model: expected a poise Model, got None");
   const py::ssize_t n = CheckShape(com, "com", {3}, "(N, 3)");
   CheckFinite(com, "com");
@@ -200,6 +231,21 @@ py::dict Generate(const std::shared_ptr<Model>& model, const Array& com,
   std::vector<RigPose> seed;
   if (seed_root) seed = PosesFromArrays(*seed_root, *seed_rotations, "seed_root", "seed_rotations");
 
+  std::vector<double> headings;
+  if (headings_in) {
+    const auto h = headings_in->unchecked<1>();
+    if (h.shape(0) != n) {
+      throw std::invalid_argument("headings: expected one per COM sample (" + std::to_string(n) +
+                                  "), got " + std::to_string(h.shape(0)));
+    }
+    for (py::ssize_t f = 0; f < n; ++f) {
+      if (!std::isfinite(h(f))) {
+        throw std::invalid_argument("headings: sample " + std::to_string(f) +
+                                    " is not a finite number");
+      }
+      headings.push_back(h(f));
+    }
+  }
   GeneratorOptions options;
   options.foot_locking = foot_locking;
   GeneratorStats stats;
@@ -221,12 +267,15 @@ py::dict Generate(const std::shared_ptr<Model>& model, const Array& com,
       };
     }
     py::gil_scoped_release release;
-    poses = GenerateMotion(model, com_path, seed, options, callback, &stats);
+    poses = GenerateMotion(model, com_path, headings, seed, options, callback, &stats);
   }
   auto [root, rotations] = PosesToArrays(poses);
+  const RigClip clip{model->skeleton(), poses};
   py::dict out;
   out["root"] = root;
   out["rotations"] = rotations;
+  out["contacts"] = ContactsArray(clip);
+  out["gait"] = GaitDict(MeasureGait(clip));
   out["clamped_com_frames"] = stats.clamped_com_frames;
   out["non_finite_frames"] = stats.non_finite_frames;
   return out;
@@ -392,12 +441,41 @@ PYBIND11_MODULE(_poise, m) {
 
   m.def("generate", &Generate, py::arg("model"), py::arg("com"), py::arg("seed_root") = py::none(),
         py::arg("seed_rotations") = py::none(), py::arg("progress") = py::none(),
-        py::arg("foot_locking") = false,
+        py::arg("foot_locking") = false, py::arg("headings") = py::none(),
         "Generates one pose per COM sample (30 fps).\n\n"
         "com: (N, 3). seed_root (M, 3) and seed_rotations (M, 15, 4): the starting history\n"
-        "(default: standing under com[0]). progress(done, total) -> False cancels\n"
-        "(RuntimeError('cancelled')). Returns dict(root (N, 3), rotations (N, 15, 4),\n"
+        "(default: standing under com[0]). headings (N,): the facing, radians about Z, 0\n"
+        "facing -Y (default: the direction of travel). progress(done, total) -> False\n"
+        "cancels (RuntimeError('cancelled')). Returns dict(root (N, 3), rotations\n"
+        "(N, 15, 4), contacts (N, 2) bool, gait (dict of the gait measures),\n"
         "clamped_com_frames, non_finite_frames).");
+  m.def(
+      "gait_measures",
+      [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
+        RigClip clip;
+        clip.skeleton = SkeletonFromArrays(offsets, ends);
+        clip.poses = PosesFromArrays(root, rotations, "root", "rotations");
+        py::dict out = GaitDict(MeasureGait(clip));
+        out["contacts"] = ContactsArray(clip);
+        return out;
+      },
+      py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
+      "The gait measures of a motion at 30 fps on the floor z = 0 (skating over contact\n"
+      "frames, steps per metre, swing clearance, ...) and its contacts (N, 2).");
+  m.def(
+      "facing_headings",
+      [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
+        RigClip clip;
+        clip.skeleton = SkeletonFromArrays(offsets, ends);
+        clip.poses = PosesFromArrays(root, rotations, "root", "rotations");
+        const std::vector<double> h = FacingHeadings(clip);
+        py::array_t<double> out(static_cast<py::ssize_t>(h.size()));
+        std::copy(h.begin(), h.end(), out.mutable_data());
+        return out;
+      },
+      py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
+      "The facing per frame (N,): the Hips heading, radians about Z (0 facing -Y), smoothed\n"
+      "over about 0.5 s at 30 fps, unwrapped (what the model learned as facing).");
   m.def("import_bvh", &ImportBvh, py::arg("path"), py::arg("source_units") = py::none(),
         py::arg("map_path") = py::none(),
         "Reads a BVH onto the rig (retargeted, 30 fps). Returns dict(root, rotations,\n"

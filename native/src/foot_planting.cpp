@@ -7,6 +7,7 @@
 #include <string>
 
 #include "poise/center_of_mass.h"
+#include "poise/com_constraint.h"
 #include "poise/kinematics.h"
 #include "poise/leg_ik.h"
 
@@ -57,25 +58,53 @@ std::vector<Contact> FindContacts(const std::vector<RigGlobalPose>& g, int side,
       std::fill(in.begin() + f, in.begin() + g_end, 1);
     f = g_end;
   }
-  std::vector<Contact> out;
+  // Runs of contact frames, and where each one's lowest foot point stood.
+  struct Run {
+    int begin, end;
+    Eigen::Vector2d point;
+  };
+  std::vector<Run> runs;
   for (int f = 0; f < n;) {
     if (!in[f]) {
       ++f;
       continue;
     }
+    Run r{f, f, Eigen::Vector2d::Zero()};
+    while (f < n && in[f]) {
+      r.point += FootPointPosition(g[f], foot, LowestFootPoint(g[f], foot)).head<2>();
+      ++f;
+    }
+    r.end = f;
+    r.point /= r.end - r.begin;
+    // A foot that comes back down where it stood has not stepped (a tap, or
+    // a heel or toe grazing the floor): one contact, held through it.
+    if (!runs.empty() && r.begin - runs.back().end <= o.max_tap_frames &&
+        (r.point - runs.back().point).norm() < o.max_tap_distance) {
+      runs.back().end = r.end;
+      continue;
+    }
+    runs.push_back(r);
+  }
+  std::vector<Contact> out;
+  for (const Run& r : runs) {
+    if (r.end - r.begin < o.min_contact_frames) continue;
     Contact c;
-    c.begin = f;
-    while (f < n && in[f]) ++f;
-    c.end = f;
-    if (c.end - c.begin < o.min_contact_frames) continue;
-    int stillest = c.begin;
+    c.begin = r.begin;
+    c.end = r.end;
+    int stillest = -1, count = 0;
     Eigen::Vector2d mean(0, 0);
     for (int k = c.begin; k < c.end; ++k) {
-      if (speed[k] < speed[stillest]) stillest = k;
+      if (!in[k]) continue;
+      if (stillest < 0 || speed[k] < speed[stillest]) stillest = k;
       mean += g[k].joint_positions[foot].head<2>();
+      ++count;
     }
-    mean /= c.end - c.begin;
-    c.ankle = Eigen::Vector3d(mean.x(), mean.y(), g[stillest].joint_positions[foot].z());
+    mean /= count;
+    // The held foot stands on the floor: its stillest frame's pose, lowered
+    // (or raised) until its lowest point is at z = 0.
+    c.ankle = Eigen::Vector3d(
+        mean.x(), mean.y(),
+        g[stillest].joint_positions[foot].z() - LowestFootPointHeight(g[stillest], foot));
     c.rotation = g[stillest].rotations[foot];
     out.push_back(c);
   }
@@ -154,6 +183,8 @@ FootPlantingStats PlantFootContacts(RigClip* clip, const std::vector<Eigen::Vect
       if (round == 2) break;
       pose.root_position += com - CenterOfMass(skeleton, pose);
     }
+    // Moving the root may have pushed a free foot into the floor.
+    LiftFeetOntoFloor(skeleton, &pose);
   }
   return stats;
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "poise/kinematics.h"
+
 namespace poise {
 namespace {
 
@@ -86,6 +88,12 @@ std::vector<double> HeadingsOfTravel(const std::vector<Eigen::Vector3d>& path, d
     if (std::isnan(raw[f])) raw[f] = raw[f - 1];
   }
   return SmoothHeadings(raw, 5);
+}
+
+std::vector<double> FacingHeadings(const RigClip& clip) {
+  std::vector<double> raw(clip.poses.size());
+  for (size_t f = 0; f < raw.size(); ++f) raw[f] = HeadingOf(clip.poses[f].local_rotations[kHips]);
+  return SmoothHeadings(raw, kFacingSigma);
 }
 
 }  // namespace poise

@@ -47,7 +47,14 @@ expect 1 "not a model file" -- "$poise" generate --com "$scratch/one.csv" -o "$s
 
 expect 0 "retarget a fixture" -- "$poise" retarget "$fixtures/mocap/69_01_1_60f.bvh" -o "$scratch/rig.bvh"
 expect 0 "com of the rig clip" -- "$poise" com "$scratch/rig.bvh" -o "$scratch/com.csv"
-[[ $(head -1 "$scratch/com.csv") == "frame,x,y,z" ]] || { echo "FAIL: COM header"; failures=$((failures + 1)); }
+[[ $(head -1 "$scratch/com.csv") == "frame,x,y,z,heading" ]] || { echo "FAIL: COM header"; failures=$((failures + 1)); }
+# The facing round trip: a COM file whose heading column turns the body by 90 degrees.
+awk -F, 'NR == 1 { print; next } { $5 = ($1 < 20 ? 0 : 1.5707963); print }' OFS=, "$scratch/com.csv" > "$scratch/turn.csv"
+expect 0 "generate with a heading column" -- "$poise" generate --com "$scratch/turn.csv" -o "$scratch/turn.bvh"
+grep -q "facing from the heading column" "$scratch/err" || { echo "FAIL: the heading column was not used"; cat "$scratch/err"; failures=$((failures + 1)); }
+printf 'frame,x,y,z,heading\n0,0,0,0.9,0\n1,0,0,0.9\n' > "$scratch/short.csv"
+expect 1 "a heading row with a value missing" -- "$poise" generate --com "$scratch/short.csv" -o "$scratch/g.bvh"
+grep -q "short.csv:3" "$scratch/err" || { echo "FAIL: the reason does not name short.csv:3"; cat "$scratch/err"; failures=$((failures + 1)); }
 
 expect 1 "--model-body that is not a model" -- "$poise" com "$scratch/rig.bvh" -o "$scratch/c.csv" --model-body "$scratch/model.pmdl"
 # COM of a capture on the model's body: another body, so another COM height; generation from it runs.

@@ -6,18 +6,24 @@
 //    tip) is within `contact_height` of the floor (z = 0) and it is slow: its
 //    lowest point moves slower than `contact_speed`, or the model's contact
 //    output for that frame (optional) is above one half;
-//  - gaps of up to `max_gap` frames inside a contact are closed, and contacts
-//    shorter than `min_contact_frames` are dropped;
+//  - gaps of up to `max_gap` frames inside a contact are closed; a contact
+//    that starts within `max_tap_frames` of the previous one of that foot,
+//    its lowest point within `max_tap_distance` of where that one's stood,
+//    joins it (a tap, or a heel or toe grazing the floor, is not a step);
+//    then contacts shorter than `min_contact_frames` are dropped;
 //  - during a contact the foot is held rigid: its ankle stays at the
-//    contact's mean horizontal position, at the height and with the world
-//    rotation of its stillest frame (so the toe stays too);
+//    contact's mean horizontal position, with the world rotation of its
+//    stillest frame (so the toe stays too), at the height that puts the
+//    lowest point of that frame's foot on the floor (a stance foot that
+//    hovers a centimetre or two stands on the floor);
 //  - the hold is blended in before and out after a contact over
 //    `blend_frames` frames (smoothstep), so a foot never snaps;
 //  - the legs reach the held ankles with two-bone IK (leg_ik.h); a leg that
 //    cannot reach gets as close as it can. Moving the legs moves the COM, so
 //    the root is then shifted to put the COM back where it was and the legs
 //    are solved again (twice): the COM path of the clip is kept to well under
-//    a millimetre (checked by the tests).
+//    a millimetre (checked by the tests). A free foot the root's move pushed
+//    into the floor is lifted onto it (com_constraint.h LiftFeetOntoFloor).
 #pragma once
 
 #include <Eigen/Core>
@@ -33,6 +39,8 @@ struct FootPlantingOptions {
   int max_gap = 2;               // frames
   int min_contact_frames = 4;
   int blend_frames = 4;
+  int max_tap_frames = 15;         // frames (0.5 s)
+  double max_tap_distance = 0.12;  // m, horizontal, between the mean lowest foot points
 };
 
 struct FootPlantingStats {

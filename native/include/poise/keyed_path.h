@@ -12,7 +12,7 @@
 //               "keys": [[t, x, y, dz], ...],             // or [t, x, y, dz, heading_deg]
 //               "facing": true}, ...]}                     // heading given in the keys
 // `kind` says which captured motion the path is judged against: walk, run,
-// crouch or stand.
+// crouch, stand or turn (on the spot).
 #pragma once
 
 #include <Eigen/Core>

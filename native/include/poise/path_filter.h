@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "poise/rig.h"
+
 namespace poise {
 
 // The path filtered with a Gaussian of `sigma_xy` frames horizontally and
@@ -32,5 +34,12 @@ std::vector<double> SmoothHeadings(const std::vector<double>& headings, double s
 // never does), then smoothed (SmoothHeadings, 5 frames).
 std::vector<double> HeadingsOfTravel(const std::vector<Eigen::Vector3d>& path,
                                      double min_speed = 0.3);
+
+// The facing of a clip: the Hips heading per frame (kinematics.h HeadingOf),
+// smoothed as unit vectors over about 0.5 s (kFacingSigma frames), so it
+// follows where the body faces and not its sway within a step. What the data
+// set teaches as facing, `poise com` writes and Extract COM keys.
+inline constexpr double kFacingSigma = 5;
+std::vector<double> FacingHeadings(const RigClip& clip);
 
 }  // namespace poise

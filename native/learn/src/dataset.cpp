@@ -6,10 +6,12 @@
 #include <map>
 
 #include "crouch_variant.h"
+#include "gait_phase.h"
 #include "poise/bvh_files.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "poise/kinematics.h"
+#include "poise/path_filter.h"
 #include "poise/retarget.h"
 
 namespace poise {
@@ -83,7 +85,11 @@ std::vector<std::array<float, 2>> FootContacts(const RigClip& clip) {
 
 void PrepareDataClip(const FeatureLayout& layout, DataClip* c) {
   c->com = CenterOfMassTrack(c->clip);
+  c->com_input = ComInputPath(layout, c->com);
+  c->headings = FacingOf(c->clip);
   c->contacts = FootContacts(c->clip);
+  c->phase = GaitPhase(c->contacts);
+  c->phase_rate = GaitPhaseRate(c->phase);
   const int n = c->clip.frame_count(), p = layout.pose_size();
   c->world_features.assign(static_cast<size_t>(n) * p, 0.f);
   c->hips_world.resize(n);
@@ -141,9 +147,20 @@ DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptio
   if (files.empty()) throw std::runtime_error("no .bvh files found in the given folders");
   // Split by clip, per category, reproducibly.
   std::map<std::string, std::vector<std::string>> by_category;
-  for (const std::string& f : files) by_category[CategoryOf(f)].push_back(f);
-  std::mt19937 rng(options.seed);
   std::vector<std::pair<std::string, bool>> plan;  // file, is_validation
+  for (const std::string& f : files) {
+    bool held = false;
+    for (const std::string& h : options.hold_out) held = held || f.find(h) != std::string::npos;
+    if (held) {
+      plan.emplace_back(f, true);
+    } else {
+      by_category[CategoryOf(f)].push_back(f);
+    }
+  }
+  if (!options.hold_out.empty() && plan.empty()) {
+    throw std::runtime_error("--hold-out: no clip's path contains the given text");
+  }
+  std::mt19937 rng(options.seed);
   for (auto& [category, list] : by_category) {
     std::shuffle(list.begin(), list.end(), rng);
     int held = static_cast<int>(std::lround(options.validation_fraction * list.size()));
@@ -242,20 +259,22 @@ void FeaturesInFrame(const FeatureLayout& layout, const DataClip& c, int f, cons
 
 }  // namespace
 
-void WriteSample(const FeatureLayout& layout, const DataClip& c, int t, float* history, float* com,
-                 float* target) {
+void WriteSample(const FeatureLayout& layout, const DataClip& c, int t, bool facing_given,
+                 float* history, float* com, float* target) {
   const BodyFrame frame = BodyFrameOf(c.clip.poses[std::max(0, t - 1)]);
   const int p = layout.pose_size(), h = layout.history;
   for (int k = 0; k < h; ++k) {
     const int f = std::max(0, t - h + k);  // pad with the first pose
     FeaturesInFrame(layout, c, f, frame, history + static_cast<size_t>(k) * p);
   }
-  EncodeCom(layout, c.com, t, frame, com);
+  EncodeControl(layout, c.com_input, facing_given ? &c.headings : nullptr, t, frame, c.phase[t],
+                com);
   FeaturesInFrame(layout, c, t, frame, target);
   if (layout.has_contacts()) {
     target[p] = c.contacts[t][0];
     target[p + 1] = c.contacts[t][1];
   }
+  if (layout.phase) target[layout.phase_output()] = static_cast<float>(c.phase_rate[t]);
 }
 
 }  // namespace poise

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "poise/path_filter.h"
 #include "pose_features.h"
 
 namespace poise {
@@ -31,6 +32,9 @@ struct DataClip {
   bool synthetic = false;  // a crouch variant, not captured motion
   RigClip clip;
   std::vector<Eigen::Vector3d> com;            // per frame, world
+  std::vector<Eigen::Vector3d> com_input;      // the COM as the network reads it (ComInputPath)
+  std::vector<double> headings;                // facing: Hips heading smoothed over ~0.5 s
+  std::vector<double> phase, phase_rate;       // gait phase (cycles) and its advance (gait_phase.h)
   std::vector<std::array<float, 2>> contacts;  // left, right foot: 1 = planted
   std::vector<float> world_features;           // per frame, pose_size, in the identity frame
   std::vector<Eigen::Quaterniond> hips_world;  // per frame
@@ -44,6 +48,8 @@ struct DataSetOptions {
   // One crouch variant for every second training clip of the walking and
   // standing categories, alternately 12 and 24 cm deep at the deepest.
   bool crouch_variants = true;
+  // Clips whose path contains any of these go to validation, all of them.
+  std::vector<std::string> hold_out;
 };
 
 struct DataSet {
@@ -74,9 +80,13 @@ DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptio
                      const std::function<void(const std::string&)>& log);
 
 // One sample, written into caller-owned buffers: history [H * pose_size],
-// com [com_size], target [output_size].
-void WriteSample(const FeatureLayout& layout, const DataClip& clip, int t, float* history,
-                 float* com, float* target);
+// com [com_size] (all control inputs; the facing only when `facing_given`),
+// target [output_size].
+void WriteSample(const FeatureLayout& layout, const DataClip& clip, int t, bool facing_given,
+                 float* history, float* com, float* target);
+
+// The facing the data set teaches (path_filter.h FacingHeadings).
+inline std::vector<double> FacingOf(const RigClip& clip) { return FacingHeadings(clip); }
 
 // Pose features stored in the identity frame (world_features, as EncodePose
 // writes them with BodyFrame{}) re-expressed in `frame`: only the root and the

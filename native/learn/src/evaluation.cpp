@@ -8,6 +8,8 @@
 #include "model_impl.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
+#include "poise/keyed_path.h"
+#include "poise/kinematics.h"
 #include "poise/motion_generator.h"
 #include "poise/retarget.h"
 
@@ -18,21 +20,38 @@ namespace {
 // outside the training distribution".
 constexpr double kOutOfDistributionSigma = 6.0;
 
+// The standing pose of `model` rotated to `heading`, its COM under `com`.
+RigPose StandingAt(const Model& model, const Eigen::Vector3d& com, double heading) {
+  MotionGenerator g(std::shared_ptr<const Model>(&model, [](const Model*) {}));
+  g.ResetStanding(com, heading);
+  return g.pose();
+}
+
 class ModelMethod : public Method {
  public:
-  ModelMethod(std::shared_ptr<const Model> model, std::string name, GeneratorOptions options)
-      : model_(std::move(model)), name_(std::move(name)), options_(options) {}
+  ModelMethod(std::shared_ptr<const Model> model, std::string name, GeneratorOptions options,
+              bool give_facing)
+      : model_(std::move(model)),
+        name_(std::move(name)),
+        options_(options),
+        give_facing_(give_facing) {}
   std::string name() const override { return name_; }
   RigSkeleton skeleton(const RigClip&) const override { return model_->skeleton(); }
 
   std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
-                                bool teacher, int* out_non_finite) const override {
+                                EvalSetting setting, int* out_non_finite) const override {
     GeneratorStats stats;
     std::vector<RigPose> out;
-    if (teacher) {
+    std::vector<double> facing = FacingOf(truth);
+    facing.resize(com.size(), facing.empty() ? 0.0 : facing.back());
+    const std::vector<double> headings = give_facing_ ? facing : std::vector<double>{};
+    if (setting == EvalSetting::kTeacher) {
       out = GenerateTeacherForced(model_, com, truth.poses, options_, &stats);
+    } else if (setting == EvalSetting::kAutoregressive) {
+      out = GenerateMotion(model_, com, headings, {truth.poses.front()}, options_, {}, &stats);
     } else {
-      out = GenerateMotion(model_, com, {truth.poses.front()}, options_, {}, &stats);
+      const RigPose start = StandingAt(*model_, com.front(), facing.front());
+      out = GenerateMotion(model_, com, headings, {start}, options_, {}, &stats);
     }
     *out_non_finite = stats.non_finite_frames;
     return out;
@@ -61,6 +80,7 @@ class ModelMethod : public Method {
   std::shared_ptr<const Model> model_;
   std::string name_;
   GeneratorOptions options_;
+  bool give_facing_ = false;
 };
 
 // Offsets (frames) of the COM samples that describe a trajectory window.
@@ -103,7 +123,8 @@ class NearestNeighbourBaseline : public Method {
   RigSkeleton skeleton(const RigClip& truth) const override { return truth.skeleton; }
 
   std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
-                                bool teacher, int* out_non_finite) const override {
+                                EvalSetting setting, int* out_non_finite) const override {
+    const bool teacher = setting == EvalSetting::kTeacher;
     std::vector<RigPose> out;
     Eigen::VectorXf query(kWindowSize);
     RigPose previous = truth.poses.front();
@@ -130,29 +151,45 @@ class NearestNeighbourBaseline : public Method {
 };
 
 std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name,
-                                        GeneratorOptions options) {
-  return std::make_unique<ModelMethod>(std::move(model), std::move(name), options);
+                                        GeneratorOptions options, bool give_facing) {
+  return std::make_unique<ModelMethod>(std::move(model), std::move(name), options, give_facing);
+}
+
+const char* EvalSettingName(EvalSetting setting) {
+  switch (setting) {
+    case EvalSetting::kTeacher:
+      return "teacher";
+    case EvalSetting::kAutoregressive:
+      return "autoregressive";
+    case EvalSetting::kStanding:
+      return "standing";
+    case EvalSetting::kStandingKeyed:
+      return "standing-keyed";
+  }
+  return "?";
 }
 
 std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string>& training_files) {
   return std::make_unique<NearestNeighbourBaseline>(training_files);
 }
 
-ClipScore ScoreClip(const Method& method, const std::string& path, bool teacher) {
+ClipScore ScoreClip(const Method& method, const std::string& path, EvalSetting setting) {
   // As in the data set: twist-free, on the floor, and on the body the method
   // animates, so that the COM path asked for is one that body can follow.
   const RigClip loaded = LoadFlooredClip(path);
   const RigClip truth = ConformToSkeleton(loaded, method.skeleton(loaded));
-  const std::vector<Eigen::Vector3d> com = CenterOfMassTrack(truth);
+  const std::vector<Eigen::Vector3d> captured = CenterOfMassTrack(truth);
+  const std::vector<Eigen::Vector3d> com =
+      setting == EvalSetting::kStandingKeyed ? KeyLikeAnAnimator(captured) : captured;
   ClipScore s;
   s.path = path;
   s.category = CategoryOf(path);
   s.method = method.name();
-  s.setting = teacher ? "teacher" : "autoregressive";
+  s.setting = EvalSettingName(setting);
   s.frames = truth.frame_count();
   RigClip generated;
   generated.skeleton = truth.skeleton;
-  generated.poses = method.Generate(truth, com, teacher, &s.non_finite_frames);
+  generated.poses = method.Generate(truth, com, setting, &s.non_finite_frames);
   s.pose = ComparePoses(generated, truth);
   double mean, max;
   ComTrackingError(generated, com, &mean, &max);
@@ -163,6 +200,18 @@ ClipScore ScoreClip(const Method& method, const std::string& path, bool teacher)
   s.jerk = MeanJerk(generated);
   s.jerk_truth = MeanJerk(truth);
   s.out_of_distribution_frames = method.OutOfDistribution(generated.poses);
+  s.gait = MeasureGait(generated);
+  s.gait_truth = MeasureGait(truth);
+  std::vector<double> errors;
+  const size_t n = std::min(generated.poses.size(), truth.poses.size());
+  for (size_t f = 0; f < n; ++f) {
+    errors.push_back(std::abs(std::remainder(HeadingOf(generated.poses[f].local_rotations[kHips]) -
+                                                 HeadingOf(truth.poses[f].local_rotations[kHips]),
+                                             2 * M_PI)) *
+                     180 / M_PI);
+  }
+  std::sort(errors.begin(), errors.end());
+  s.heading_error_deg = errors.empty() ? 0 : errors[errors.size() / 2];
   return s;
 }
 
@@ -174,8 +223,24 @@ struct Aggregate {
   double angle = 0, position = 0, relative = 0, com_mean = 0, com_max = 0, skate = 0,
          skate_truth = 0, jerk = 0, jerk_truth = 0;
   long non_finite = 0, ood = 0;
+  // Gait: contact-pair skating (frame-weighted), onsets over travel, and the
+  // per-clip medians' means.
+  double gait_skate = 0, gait_skate_truth = 0, onsets = 0, onsets_truth = 0, travel = 0,
+         travel_truth = 0, clearance = 0, heading = 0;
+  int clearance_clips = 0;
   void Add(const ClipScore& s) {
     const double w = s.frames;
+    if (!std::isnan(s.gait.skating_cm_s)) gait_skate += w * s.gait.skating_cm_s;
+    if (!std::isnan(s.gait_truth.skating_cm_s)) gait_skate_truth += w * s.gait_truth.skating_cm_s;
+    onsets += s.gait.contact_onsets;
+    onsets_truth += s.gait_truth.contact_onsets;
+    travel += s.gait.com_travel_m;
+    travel_truth += s.gait_truth.com_travel_m;
+    if (!std::isnan(s.gait.swing_clearance_cm)) {
+      clearance += s.gait.swing_clearance_cm;
+      ++clearance_clips;
+    }
+    heading += w * s.heading_error_deg;
     ++clips;
     frames += s.frames;
     angle += w * s.pose.joint_angle_deg;
@@ -206,8 +271,9 @@ std::string ScoreTables(const std::vector<ClipScore>& scores) {
   out.precision(2);
   out << "| category | setting | method | clips | frames | joint angle (deg) | position (cm) | "
          "root-relative (cm) | COM mean (cm) | COM max (cm) | foot skate gen / truth (cm/s) | "
-         "jerk gen / truth (m/s^3) | NaN frames | out-of-distribution frames |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "jerk gen / truth (m/s^3) | NaN frames | out-of-distribution frames | contact skating "
+         "gen / truth (cm/s) | steps/m gen / truth | clearance (cm) | heading error (deg) |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [category, rows] : table) {
     for (const auto& [key, a] : rows) {
       const double w = std::max<long>(1, a.frames);
@@ -215,11 +281,32 @@ std::string ScoreTables(const std::vector<ClipScore>& scores) {
           << " | " << a.frames << " | " << a.angle / w << " | " << a.position / w << " | "
           << a.relative / w << " | " << a.com_mean / w << " | " << a.com_max << " | " << a.skate / w
           << " / " << a.skate_truth / w << " | " << a.jerk / w << " / " << a.jerk_truth / w << " | "
-          << a.non_finite << " | " << a.ood << " |\n";
+          << a.non_finite << " | " << a.ood << " | " << a.gait_skate / w << " / "
+          << a.gait_skate_truth / w << " | " << (a.travel > 0 ? a.onsets / a.travel : 0) << " / "
+          << (a.travel_truth > 0 ? a.onsets_truth / a.travel_truth : 0) << " | "
+          << (a.clearance_clips ? a.clearance / a.clearance_clips : 0) << " | " << a.heading / w
+          << " |\n";
     }
   }
   return out.str();
 }
+
+namespace {
+
+nlohmann::json GaitJson(const GaitMeasures& g) {
+  auto num = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+  return {{"skating_cm_s", num(g.skating_cm_s)},
+          {"contact_onsets", g.contact_onsets},
+          {"com_travel_m", g.com_travel_m},
+          {"steps_per_m", num(g.steps_per_m)},
+          {"swing_clearance_cm", num(g.swing_clearance_cm)},
+          {"first_step_s", num(g.first_step_s)},
+          {"foot_motion_cm_s", g.foot_motion_cm_s},
+          {"heading_change_deg", g.heading_change_deg},
+          {"lowest_foot_cm", g.lowest_foot_cm}};
+}
+
+}  // namespace
 
 std::string ScoresJson(const std::vector<ClipScore>& scores) {
   nlohmann::json all = nlohmann::json::array();
@@ -239,7 +326,10 @@ std::string ScoresJson(const std::vector<ClipScore>& scores) {
                    {"jerk", s.jerk},
                    {"jerk_truth", s.jerk_truth},
                    {"non_finite_frames", s.non_finite_frames},
-                   {"out_of_distribution_frames", s.out_of_distribution_frames}});
+                   {"out_of_distribution_frames", s.out_of_distribution_frames},
+                   {"gait", GaitJson(s.gait)},
+                   {"gait_truth", GaitJson(s.gait_truth)},
+                   {"heading_error_deg", s.heading_error_deg}});
   }
   return all.dump(1);
 }

@@ -163,6 +163,12 @@ std::string Model::Describe() const {
   for (size_t i = 1; i < impl_->layout.com_offsets.size(); ++i) {
     out << (i == 1 ? " and t+" : ",") << impl_->layout.com_offsets[i];
   }
+  if (impl_->layout.com_sigma_xy > 0) {
+    out << " (low-passed, " << impl_->layout.com_sigma_xy << "/" << impl_->layout.com_sigma_z
+        << " frames)";
+  }
+  if (impl_->layout.facing) out << ", facing";
+  if (impl_->layout.phase) out << ", gait phase";
   if (impl_->training.contains("summary"))
     out << "; " << impl_->training["summary"].get<std::string>();
   return out.str();
@@ -174,6 +180,11 @@ void Model::Save(const std::string& path) const {
       {"preset", preset()},
       {"history", impl.layout.history},
       {"com_offsets", impl.layout.com_offsets},
+      {"control",
+       {{"com_sigma_xy", impl.layout.com_sigma_xy},
+        {"com_sigma_z", impl.layout.com_sigma_z},
+        {"facing", impl.layout.facing},
+        {"phase", impl.layout.phase}}},
       {"rig", SkeletonJson(impl.skeleton)},
       {"standing_pose", PoseJson(impl.standing_pose)},
       {"architecture", ArchitectureJson(impl.network_options)},
@@ -246,7 +257,21 @@ std::shared_ptr<Model> Model::Load(const std::string& path) {
     FeatureLayout layout =
         FeatureLayout::For(ParsePreset(header.at("preset")), header.at("history"));
     layout.com_offsets = header.at("com_offsets").get<std::vector<int>>();
-    impl = std::make_unique<ModelImpl>(layout, ArchitectureFromJson(header.at("architecture")));
+    // Models written before the control block read the raw COM only.
+    const nlohmann::json control = header.value("control", nlohmann::json::object());
+    layout.com_sigma_xy = control.value("com_sigma_xy", 0.0);
+    layout.com_sigma_z = control.value("com_sigma_z", 0.0);
+    layout.facing = control.value("facing", false);
+    layout.phase = control.value("phase", false);
+    const PoseNetworkOptions architecture = ArchitectureFromJson(header.at("architecture"));
+    if (architecture.com_size != layout.com_size() ||
+        architecture.output_size != layout.output_size() ||
+        architecture.pose_size != layout.pose_size()) {
+      throw ModelError(path +
+                       ": the network's input and output sizes do not match its feature "
+                       "layout; the file is inconsistent, re-train it");
+    }
+    impl = std::make_unique<ModelImpl>(layout, architecture);
     const auto& rig = header.at("rig");
     if (rig.at("joints") != kRigJointCount)
       throw ModelError(path + ": the model is for another rig");

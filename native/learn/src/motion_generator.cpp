@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "dataset.h"
+#include "gait_phase.h"
 #include "model_impl.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "poise/foot_planting.h"
 #include "poise/kinematics.h"
 #include "poise/leg_ik.h"
+#include "poise/path_filter.h"
 
 namespace poise {
 namespace {
@@ -21,62 +24,47 @@ bool IsFinite(const RigPose& pose) {
 
 }  // namespace
 
-namespace {
-
-// How far a leg may fold: the hip stays at least this fraction of the leg's
-// length (thigh + shin) away from the ankle, a full squat. The deepest
-// held-out squat in the capture reaches 20%; at 45% the COM constraint missed
-// it by up to 13 cm (docs/results.md).
-constexpr double kMinHipToAnkle = 0.25;
-
-// Lifts each foot that is below the floor onto it by bending its leg, first
-// raising the root where a leg would have to fold further than it can.
-void PlantFeet(const RigSkeleton& skeleton, RigPose* pose) {
-  RigGlobalPose g = ForwardKinematics(skeleton, *pose);
-  double raise = 0;
-  for (int upleg : {kLeftUpLeg, kRightUpLeg}) {
-    const double depth = LowestFootPointHeight(g, upleg + 2);
-    if (depth >= 0) continue;
-    const Eigen::Vector3d hip = g.joint_positions[upleg];
-    const Eigen::Vector3d ankle = g.joint_positions[upleg + 2] - Eigen::Vector3d(0, 0, depth);
-    const double reach =
-        kMinHipToAnkle * (skeleton.BoneLength(upleg) + skeleton.BoneLength(upleg + 1));
-    const double across = std::hypot(hip.x() - ankle.x(), hip.y() - ankle.y());
-    const double above = std::sqrt(std::max(0.0, reach * reach - across * across));
-    raise = std::max(raise, above - (hip.z() - ankle.z()));
+ControlPath MakeControlPath(const Model& model, const std::vector<Eigen::Vector3d>& com,
+                            const std::vector<double>& headings, const GeneratorOptions& options) {
+  if (com.empty()) throw std::invalid_argument("the COM path is empty");
+  if (!headings.empty() && headings.size() != com.size()) {
+    throw std::invalid_argument("the facing has " + std::to_string(headings.size()) +
+                                " samples for " + std::to_string(com.size()) +
+                                " COM samples; give one heading per COM sample or none");
   }
-  if (raise > 0) {
-    pose->root_position.z() += raise;
-    ForwardKinematics(skeleton, *pose, &g);
+  ControlPath control;
+  control.com.reserve(com.size());
+  const double max_step = options.max_com_speed / RigClip::kFps;
+  for (size_t f = 0; f < com.size(); ++f) {
+    if (!com[f].allFinite()) {
+      throw std::invalid_argument("COM sample " + std::to_string(f) + " is not a finite number");
+    }
+    Eigen::Vector3d c = com[f];
+    if (f > 0) {
+      const Eigen::Vector3d step = c - control.com.back();
+      if (step.norm() > max_step) {
+        c = control.com.back() + step.normalized() * max_step;
+        ++control.clamped_frames;
+      }
+    }
+    control.com.push_back(c);
   }
-  for (int upleg : {kLeftUpLeg, kRightUpLeg}) {
-    const double depth = LowestFootPointHeight(g, upleg + 2);
-    if (depth >= 0) continue;
-    SolveLegIk(skeleton, upleg, g.joint_positions[upleg + 2] - Eigen::Vector3d(0, 0, depth), pose);
+  for (size_t f = 0; f < headings.size(); ++f) {
+    if (!std::isfinite(headings[f])) {
+      throw std::invalid_argument("heading sample " + std::to_string(f) +
+                                  " is not a finite number");
+    }
   }
-}
-
-}  // namespace
-
-void ApplyComConstraint(const RigSkeleton& skeleton, const Eigen::Vector3d& com, double strength,
-                        RigPose* pose) {
-  const Eigen::Vector3d start = CenterOfMass(skeleton, *pose);
-  const Eigen::Vector3d target = start + strength * (com - start);
-  if (!target.allFinite()) return;
-  // The root takes up the gap; the legs bend to keep the feet out of the
-  // floor, which moves their share of the COM, so the two alternate a few
-  // times (each round leaves about a third of the previous gap).
-  for (int round = 0; round < 4; ++round) {
-    const Eigen::Vector3d gap = target - CenterOfMass(skeleton, *pose);
-    if (gap.norm() < 1e-4) break;
-    pose->root_position += gap;
-    PlantFeet(skeleton, pose);
+  const FeatureLayout& layout = model.impl().layout;
+  control.com_input = ComInputPath(layout, control.com);
+  if (layout.facing) {
+    if (!headings.empty()) {
+      control.headings = headings;
+    } else if (options.facing == FacingMode::kTravel) {
+      control.headings = HeadingsOfTravel(control.com_input);
+    }
   }
-  // Whatever the legs could not fold away lifts the root: a COM lower than
-  // the body can reach stays a COM error rather than feet below z = 0.
-  const RigGlobalPose g = ForwardKinematics(skeleton, *pose);
-  pose->root_position.z() -=
-      std::min({0.0, LowestFootPointHeight(g, kLeftFoot), LowestFootPointHeight(g, kRightFoot)});
+  return control;
 }
 
 MotionGenerator::MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options)
@@ -94,7 +82,7 @@ void MotionGenerator::ResetStanding(const Eigen::Vector3d& com, double heading) 
   const Eigen::Vector3d offset = com - CenterOfMass(model_->skeleton(), standing);
   standing.root_position.x() += offset.x();
   standing.root_position.y() += offset.y();
-  Reset({standing});
+  Reset({standing});  // the standing phase (gait_phase.h)
 }
 
 void MotionGenerator::Reset(const std::vector<RigPose>& history) {
@@ -108,42 +96,30 @@ void MotionGenerator::Reset(const std::vector<RigPose>& history) {
   for (const RigPose& p : history_) {
     if (!IsFinite(p)) throw std::invalid_argument("Reset: the history holds a non-finite pose");
   }
-  output_ = history_.back();
+  output_ = predicted_ = history_.back();
   last_com_ = CenterOfMass(model_->skeleton(), history_.back());
   foot_lock_.Reset();
+  // A single pose is taken to be standing (gait_phase.h).
+  phase_ = kGaitStandingPhase;
+  if (history.size() >= 2 && model_->impl().layout.phase) {
+    // The phase the history's own steps imply, one frame on.
+    RigClip clip;
+    clip.skeleton = model_->skeleton();
+    clip.poses = history;
+    const std::vector<double> phase = GaitPhase(FootContacts(clip));
+    phase_ = phase.back() + GaitPhaseRate(phase).back();
+  }
 }
 
 const RigPose& MotionGenerator::pose() const { return output_; }
 
-const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_path, int frame) {
-  if (frame < 0 || frame >= static_cast<int>(com_path.size())) {
+const RigPose& MotionGenerator::Step(const ControlPath& control, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(control.com.size()) ||
+      control.com_input.size() != control.com.size()) {
     throw std::out_of_range("Step: frame " + std::to_string(frame) + " is outside the COM path");
   }
   ModelImpl& impl = model_->impl();
   const FeatureLayout& layout = impl.layout;
-  // Sanitise the COM: clamp jumps faster than max_com_speed along their direction.
-  const double max_step = options_.max_com_speed / RigClip::kFps;
-  std::vector<Eigen::Vector3d> path;
-  path.reserve(layout.com_offsets.size());
-  Eigen::Vector3d previous = last_com_;
-  bool clamped = false;
-  // Only the samples the network reads are sanitised, from the last COM used.
-  int last_index = frame;
-  for (int offset : layout.com_offsets) last_index = std::max(last_index, frame + offset);
-  last_index = std::min<int>(last_index, static_cast<int>(com_path.size()) - 1);
-  for (int i = frame; i <= last_index; ++i) {
-    Eigen::Vector3d c = com_path[i];
-    if (!c.allFinite()) c = previous;
-    const Eigen::Vector3d step = c - previous;
-    if (step.norm() > max_step) {
-      c = previous + step.normalized() * max_step;
-      if (i == frame) clamped = true;
-    }
-    path.push_back(c);
-    previous = c;
-  }
-  if (clamped) ++stats_.clamped_com_frames;
-
   const BodyFrame body = BodyFrameOf(history_.back());
   const int h = layout.history, p = layout.pose_size();
   torch::Tensor history = torch::empty({1, h, p});
@@ -151,28 +127,35 @@ const RigPose& MotionGenerator::Step(const std::vector<Eigen::Vector3d>& com_pat
   for (int k = 0; k < h; ++k)
     EncodePose(layout, history_[history_.size() - h + k], body, hp + k * p);
   torch::Tensor com = torch::empty({1, layout.com_size()});
-  EncodeCom(layout, path, 0, body, com.data_ptr<float>());
+  EncodeControl(layout, control.com_input, control.headings.empty() ? nullptr : &control.headings,
+                frame, body, phase_, com.data_ptr<float>());
   const torch::Tensor out = impl.Predict(history, com).contiguous();
   const float* o = out.data_ptr<float>();
   RigPose predicted = DecodePose(layout, o, body);
   if (layout.has_contacts()) contacts_ = {o[p], o[p + 1]};
+  // The phase only runs forward, at most a tenth of a cycle a frame.
+  const double advance = layout.phase ? std::clamp<double>(o[layout.phase_output()], 0.0, 0.1) : 0;
+  const Eigen::Vector3d& target = control.com[frame];
   RigPose shown = predicted;
   if (options_.com_correction > 0) {
-    ApplyComConstraint(model_->skeleton(), path.front(), options_.com_correction, &shown);
+    ApplyComConstraint(model_->skeleton(), target, options_.com_correction, &shown);
   }
   if (options_.foot_locking && layout.has_contacts()) {
     foot_lock_.Apply(model_->skeleton(), contacts_, &shown);
   }
 
-  if (!IsFinite(predicted) || !IsFinite(shown)) {
+  if (!IsFinite(predicted) || !IsFinite(shown) || !std::isfinite(advance)) {
     ++stats_.non_finite_frames;
     predicted = history_.back();
     shown = output_;
+  } else {
+    phase_ += advance;
   }
   history_.erase(history_.begin());
   history_.push_back(options_.constrain_history ? shown : predicted);
   output_ = shown;
-  last_com_ = path.front();
+  predicted_ = predicted;
+  last_com_ = target;
   ++stats_.frames;
   return output_;
 }
@@ -183,43 +166,62 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
                                     const GeneratorOptions& options,
                                     const std::function<bool(int, int)>& progress,
                                     GeneratorStats* out_stats) {
-  if (com_path.empty()) throw std::invalid_argument("the COM path is empty");
-  for (size_t f = 0; f < com_path.size(); ++f) {
-    if (!com_path[f].allFinite()) {
-      throw std::invalid_argument("COM sample " + std::to_string(f) + " is not a finite number");
-    }
-  }
+  return GenerateMotion(std::move(model), com_path, {}, seed, options, progress, out_stats);
+}
+
+std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
+                                    const std::vector<Eigen::Vector3d>& com_path,
+                                    const std::vector<double>& headings,
+                                    const std::vector<RigPose>& seed,
+                                    const GeneratorOptions& options,
+                                    const std::function<bool(int, int)>& progress,
+                                    GeneratorStats* out_stats) {
+  if (!model) throw std::invalid_argument("GenerateMotion needs a model");
+  const ControlPath control = MakeControlPath(*model, com_path, headings, options);
+  const FeatureLayout& layout = model->impl().layout;
   MotionGenerator generator(model, options);
   if (seed.empty()) {
-    generator.ResetStanding(com_path.front());
+    generator.ResetStanding(control.com.front(),
+                            control.headings.empty() ? 0.0 : control.headings.front());
   } else {
     generator.Reset(seed);
   }
+  // Low-frequency COM holding works on the network's own predictions, then
+  // smoothing and the constraint are applied to the whole path at once.
+  const bool low_frequency = options.hold_low_frequency_com && options.com_correction > 0 &&
+                             layout.com_sigma_xy > 0 && !options.foot_locking;
   RigClip out;
   out.skeleton = model->skeleton();
-  out.poses.reserve(com_path.size());
-  std::vector<Eigen::Vector3d> followed;
-  followed.reserve(com_path.size());
+  out.poses.reserve(control.com.size());
   // The model's contact outputs, kept only for foot planting.
-  const bool keep_contacts = options.foot_planting && model->impl().layout.has_contacts();
+  const bool keep_contacts = options.foot_planting && layout.has_contacts();
   std::vector<Eigen::Vector2d> contacts;
-  if (keep_contacts) contacts.reserve(com_path.size());
-  const int total = static_cast<int>(com_path.size());
+  if (keep_contacts) contacts.reserve(control.com.size());
+  const int total = static_cast<int>(control.com.size());
   for (int f = 0; f < total; ++f) {
-    out.poses.push_back(generator.Step(com_path, f));
-    followed.push_back(generator.com());
+    generator.Step(control, f);
+    out.poses.push_back(low_frequency ? generator.prediction() : generator.pose());
     if (keep_contacts) contacts.push_back(generator.contacts());
     if (progress && (f % 50 == 0 || f + 1 == total) && !progress(f + 1, total)) {
       throw std::runtime_error("cancelled");
     }
   }
-  if (out_stats) *out_stats = generator.stats();
-  if (options.smoothing_frames > 0) {
-    out = SmoothClip(out, options.smoothing_frames);
-    if (options.com_correction > 0) {
-      for (int f = 0; f < total; ++f) {
-        ApplyComConstraint(out.skeleton, followed[f], options.com_correction, &out.poses[f]);
-      }
+  if (out_stats) {
+    *out_stats = generator.stats();
+    out_stats->clamped_com_frames = control.clamped_frames;
+  }
+  if (options.smoothing_frames > 0) out = SmoothClip(out, options.smoothing_frames);
+  if (low_frequency) {
+    const std::vector<Eigen::Vector3d> own = CenterOfMassTrack(out);
+    const std::vector<Eigen::Vector3d> own_low =
+        SmoothPath(own, layout.com_sigma_xy, layout.com_sigma_z);
+    for (int f = 0; f < total; ++f) {
+      const Eigen::Vector3d target = control.com_input[f] + (own[f] - own_low[f]);
+      ApplyComConstraint(out.skeleton, target, options.com_correction, &out.poses[f]);
+    }
+  } else if (options.smoothing_frames > 0 && options.com_correction > 0) {
+    for (int f = 0; f < total; ++f) {
+      ApplyComConstraint(out.skeleton, control.com[f], options.com_correction, &out.poses[f]);
     }
   }
   if (options.foot_planting) PlantFootContacts(&out, contacts);
@@ -234,14 +236,26 @@ std::vector<RigPose> GenerateTeacherForced(std::shared_ptr<const Model> model,
   if (truth.empty()) throw std::invalid_argument("teacher forcing needs at least one true pose");
   MotionGenerator generator(model, options);
   const int h = model->history(), n = static_cast<int>(truth.size());
+  // The facing and the gait phase are the capture's too.
+  RigClip truth_clip;
+  truth_clip.skeleton = model->skeleton();
+  truth_clip.poses = truth;
+  const std::vector<double> phase = GaitPhase(FootContacts(truth_clip));
+  std::vector<double> headings = FacingOf(truth_clip);
+  headings.resize(com_path.size(), headings.empty() ? 0.0 : headings.back());
+  const ControlPath control = MakeControlPath(*model, com_path, headings, options);
   std::vector<RigPose> out;
   out.reserve(com_path.size());
   for (int f = 0; f < static_cast<int>(com_path.size()); ++f) {
     const int end = std::max(1, std::min(f, n)), begin = std::max(0, end - h);
     generator.Reset(std::vector<RigPose>(truth.begin() + begin, truth.begin() + end));
-    out.push_back(generator.Step(com_path, f));
+    generator.set_phase(phase[std::min(f, n - 1)]);
+    out.push_back(generator.Step(control, f));
   }
-  if (out_stats) *out_stats = generator.stats();
+  if (out_stats) {
+    *out_stats = generator.stats();
+    out_stats->clamped_com_frames = control.clamped_frames;
+  }
   return out;
 }
 

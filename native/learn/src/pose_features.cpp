@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "poise/path_filter.h"
+
 namespace poise {
 
 Eigen::Matrix3d BodyFrame::rotation() const {
@@ -15,13 +17,6 @@ Eigen::Vector3d BodyFrame::ToBody(const Eigen::Vector3d& p) const {
 
 Eigen::Vector3d BodyFrame::ToWorld(const Eigen::Vector3d& p) const {
   return rotation() * p + origin;
-}
-
-double HeadingOf(const Eigen::Quaterniond& hips) {
-  const Eigen::Vector3d forward = hips * Eigen::Vector3d(0, -1, 0);
-  // Rz(yaw) * (0, -1, 0) = (sin yaw, -cos yaw, 0).
-  if (std::hypot(forward.x(), forward.y()) < 1e-9) return 0;
-  return std::atan2(forward.x(), -forward.y());
 }
 
 BodyFrame BodyFrameOf(const RigPose& pose) {
@@ -51,6 +46,18 @@ FeatureLayout FeatureLayout::For(Preset preset, int history) {
   layout.com_offsets = preset == Preset::kPaper ? std::vector<int>{0}
                                                 : std::vector<int>{0,  2,  4,  6,  8,  10, 12, 14,
                                                                    16, 18, 20, 24, 28, 32, 40, 50};
+  if (preset == Preset::kPoise) {
+    // The step sway of a captured COM path (about 1 Hz sideways, 2 Hz up and
+    // down) is filtered out before the network reads it, in training and in
+    // a bake: a keyed path has none, and a network that had learned to step
+    // in time with it glided on keyed paths (0.14 steps per metre). 10 frames
+    // horizontally leaves 11% of a 1 Hz sway; 5 frames vertically 11% of a
+    // 2 Hz bob while keeping crouches and jumps.
+    layout.com_sigma_xy = 10;
+    layout.com_sigma_z = 5;
+    layout.facing = true;
+    layout.phase = true;
+  }
   return layout;
 }
 
@@ -138,6 +145,41 @@ void EncodeCom(const FeatureLayout& layout, const std::vector<Eigen::Vector3d>& 
     const int i = std::min(last, std::max(0, t + layout.com_offsets[k]));
     const Eigen::Vector3d c = frame.ToBody(com_path[i]);
     for (int a = 0; a < 3; ++a) out[3 * k + a] = static_cast<float>(c[a]);
+  }
+}
+
+}  // namespace poise
+
+namespace poise {
+
+std::vector<Eigen::Vector3d> ComInputPath(const FeatureLayout& layout,
+                                          const std::vector<Eigen::Vector3d>& com) {
+  return SmoothPath(com, layout.com_sigma_xy, layout.com_sigma_z);
+}
+
+void EncodeControl(const FeatureLayout& layout, const std::vector<Eigen::Vector3d>& com_input,
+                   const std::vector<double>* headings, int t, const BodyFrame& frame, double phase,
+                   float* out) {
+  EncodeCom(layout, com_input, t, frame, out);
+  if (layout.facing) {
+    float* f = out + layout.facing_index();
+    const int k = static_cast<int>(layout.com_offsets.size());
+    const bool given = headings != nullptr && !headings->empty();
+    for (int i = 0; i < k; ++i) {
+      if (!given) {
+        f[2 * i] = f[2 * i + 1] = 0.f;
+        continue;
+      }
+      const int last = static_cast<int>(headings->size()) - 1;
+      const double h = (*headings)[std::min(last, std::max(0, t + layout.com_offsets[i]))];
+      f[2 * i] = static_cast<float>(std::sin(h - frame.yaw));
+      f[2 * i + 1] = static_cast<float>(std::cos(h - frame.yaw));
+    }
+    f[2 * k] = given ? 1.f : 0.f;
+  }
+  if (layout.phase) {
+    out[layout.phase_index()] = static_cast<float>(std::sin(2 * M_PI * phase));
+    out[layout.phase_index() + 1] = static_cast<float>(std::cos(2 * M_PI * phase));
   }
 }
 

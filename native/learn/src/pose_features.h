@@ -9,8 +9,17 @@
 //   paper: 15 x axis-angle (Hips relative to F, others local) + root in F = 48
 //   poise: root in F (3) + Hips relative to F as 6D (6) + 14 local 6D (84) = 93,
 //          outputs add 2 foot-contact values (left, right) = 95.
-// COM input: paper: COM at t in F (3); poise: COM at t and 15 frames up to t+50
-// in F (48; FeatureLayout::com_offsets).
+// Control inputs (the "com" vector beside the history), in this order:
+//   COM: paper: COM at t in F (3); poise: COM at t and 15 frames up to t+50
+//        in F (48; FeatureLayout::com_offsets), read from the COM path
+//        low-pass filtered (path_filter.h; FeatureLayout::com_sigma_*);
+//   facing (poise): per COM offset, sin and cos of the facing heading
+//        relative to F's (32), then 1 when facing is given, 0 when it is not
+//        (the 32 values are then 0): the network decides the facing itself;
+//   phase (poise): sin, cos of 2 pi times the gait phase at t (gait_phase.h).
+// Outputs of the poise preset end with the phase's advance to t+1 (cycles).
+// Models written before facing and phase existed have neither (all flags
+// off) and still load and run.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "poise/kinematics.h"
 #include "poise/rig.h"
 
 namespace poise {
@@ -32,8 +42,6 @@ struct BodyFrame {
 
 // The frame a pose defines for the *next* frame.
 BodyFrame BodyFrameOf(const RigPose& pose);
-// Yaw of a Hips world rotation (heading of its forward axis).
-double HeadingOf(const Eigen::Quaterniond& hips);
 
 enum class Preset { kPaper, kPoise };
 Preset ParsePreset(const std::string& name);  // throws std::invalid_argument
@@ -43,10 +51,24 @@ struct FeatureLayout {
   Preset preset = Preset::kPoise;
   int history = 90;
   std::vector<int> com_offsets;  // frames after t whose COM is an input
+  // Low-pass filter of the COM path the network reads (Gaussian sigma in
+  // frames, horizontal and vertical; 0: the path as it is).
+  double com_sigma_xy = 0, com_sigma_z = 0;
+  bool facing = false;  // facing inputs (see above)
+  bool phase = false;   // gait phase input and its advance as an output
 
   int pose_size() const { return preset == Preset::kPaper ? 48 : 93; }
-  int output_size() const { return pose_size() + (preset == Preset::kPaper ? 0 : 2); }
-  int com_size() const { return 3 * static_cast<int>(com_offsets.size()); }
+  int output_size() const {
+    return pose_size() + (preset == Preset::kPaper ? 0 : 2) + (phase ? 1 : 0);
+  }
+  // All control inputs (COM, facing, phase).
+  int com_size() const {
+    const int k = static_cast<int>(com_offsets.size());
+    return 3 * k + (facing ? 2 * k + 1 : 0) + (phase ? 2 : 0);
+  }
+  int facing_index() const { return 3 * static_cast<int>(com_offsets.size()); }
+  int phase_index() const { return com_size() - 2; }    // valid when phase
+  int phase_output() const { return pose_size() + 2; }  // valid when phase
   bool has_contacts() const { return preset == Preset::kPoise; }
   static FeatureLayout For(Preset preset, int history);
 };
@@ -62,8 +84,21 @@ RigPose DecodePose(const FeatureLayout& layout, const float* features, const Bod
 void ToSixD(const Eigen::Matrix3d& m, float* out);
 Eigen::Matrix3d FromSixD(const float* six);
 
-// COM inputs for frame t of `com_path` (indices clamped to the path).
+// COM inputs for frame t of `com_path` (indices clamped to the path): the
+// first 3 * com_offsets.size() control values.
 void EncodeCom(const FeatureLayout& layout, const std::vector<Eigen::Vector3d>& com_path, int t,
                const BodyFrame& frame, float* out);
+
+// All control inputs for frame t (com_size() values). `com_input` is the COM
+// path as the network reads it (already filtered, ComInputPath); `headings`
+// is the facing per frame (radians, HeadingOf's convention) or nullptr when
+// facing is not given; `phase` the gait phase at t (cycles).
+void EncodeControl(const FeatureLayout& layout, const std::vector<Eigen::Vector3d>& com_input,
+                   const std::vector<double>* headings, int t, const BodyFrame& frame, double phase,
+                   float* out);
+
+// The COM path as the network reads it: SmoothPath with the layout's sigmas.
+std::vector<Eigen::Vector3d> ComInputPath(const FeatureLayout& layout,
+                                          const std::vector<Eigen::Vector3d>& com);
 
 }  // namespace poise

@@ -30,6 +30,7 @@ void RolloutTracks::Restart(Track* track) {
   const int n = c.clip.frame_count();
   track->frame = std::max(1, static_cast<int>(sample - (cumulative_frames_[track->clip] - n)));
   track->left = std::uniform_int_distribution<int>(kMinLength, kMaxLength)(rng_);
+  track->facing_given = std::uniform_int_distribution<int>(0, 1)(rng_) == 1;
   const int h = layout_.history, p = layout_.pose_size();
   track->history.resize(h);
   for (int k = 0; k < h; ++k) {
@@ -53,7 +54,8 @@ void RolloutTracks::WriteSamples(float* history, float* com, float* target) cons
       FeaturesInFrame(layout_, f.world_features.data(), f.pose.root_position,
                       f.pose.local_rotations[kHips], frame, hi + k * p);
     }
-    EncodeCom(layout_, c.com, t.frame, frame, com + i * layout_.com_size());
+    EncodeControl(layout_, c.com_input, t.facing_given ? &c.headings : nullptr, t.frame, frame,
+                  c.phase[t.frame], com + i * layout_.com_size());
     float* ti = target + i * o;
     FeaturesInFrame(layout_, &c.world_features[static_cast<size_t>(t.frame) * p],
                     c.clip.poses[t.frame].root_position, c.hips_world[t.frame], frame, ti);
@@ -61,6 +63,7 @@ void RolloutTracks::WriteSamples(float* history, float* com, float* target) cons
       ti[p] = c.contacts[t.frame][0];
       ti[p + 1] = c.contacts[t.frame][1];
     }
+    if (layout_.phase) ti[layout_.phase_output()] = static_cast<float>(c.phase_rate[t.frame]);
   }
 }
 

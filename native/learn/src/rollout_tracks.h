@@ -11,6 +11,9 @@
 //    the captured pose as the target, all in the body frame of the track's
 //    own last pose; so the target is "where the capture is", seen from where
 //    the network has got to, and the network learns to come back to it;
+//  - the gait phase input is the capture's (the phase is a clock the
+//    generator integrates, so it is taught as a control, like the COM), and
+//    half the tracks are given the capture's facing;
 //  - the step's predictions (no gradient) are appended to the histories;
 //  - a track restarts elsewhere after its length (a random 8-48 frames) or
 //    when its root has drifted more than 0.5 m from the capture's.
@@ -34,6 +37,8 @@ class RolloutTracks {
   // Where track i is: its clip (index into the clips) and the frame it predicts next.
   int clip(int i) const { return tracks_[i].clip; }
   int frame(int i) const { return tracks_[i].frame; }
+  // Whether track i's samples are given the facing (half the tracks are).
+  bool facing_given(int i) const { return tracks_[i].facing_given; }
   // One sample per track into caller-owned buffers: history [tracks * H * P],
   // com [tracks * C], target [tracks * O] (raw features, as WriteSample).
   void WriteSamples(float* history, float* com, float* target) const;
@@ -50,6 +55,7 @@ class RolloutTracks {
     int clip = 0;
     int frame = 0;  // the frame to predict next
     int left = 0;   // frames before a restart
+    bool facing_given = false;
     std::vector<Frame> history;
   };
   void Restart(Track* track);

@@ -90,8 +90,21 @@ struct Batch {
   torch::Tensor history, com, target;
 };
 
+// Half the samples are given the facing, the others learn to choose it: one
+// model serves both (a hash of the sample and `salt`, so reproducible).
+bool FacingGiven(const SampleRef& s, unsigned salt) {
+  uint32_t h =
+      static_cast<uint32_t>(s.clip) * 2654435761u ^ static_cast<uint32_t>(s.frame) * 40503u;
+  h ^= salt * 2246822519u;
+  h ^= h >> 15;
+  h *= 2246822519u;
+  h ^= h >> 13;
+  return (h & 1u) != 0;
+}
+
 Batch MakeBatch(const FeatureLayout& layout, const std::vector<DataClip>& clips,
-                const std::vector<SampleRef>& samples, size_t begin, size_t end) {
+                const std::vector<SampleRef>& samples, size_t begin, size_t end,
+                unsigned salt = 0) {
   const int64_t b = static_cast<int64_t>(end - begin);
   Batch batch;
   batch.history = torch::empty({b, layout.history, layout.pose_size()});
@@ -102,8 +115,9 @@ Batch MakeBatch(const FeatureLayout& layout, const std::vector<DataClip>& clips,
   float* t = batch.target.data_ptr<float>();
   for (int64_t i = 0; i < b; ++i) {
     const SampleRef& s = samples[begin + i];
-    WriteSample(layout, clips[s.clip], s.frame, h + i * layout.history * layout.pose_size(),
-                c + i * layout.com_size(), t + i * layout.output_size());
+    WriteSample(layout, clips[s.clip], s.frame, FacingGiven(s, salt),
+                h + i * layout.history * layout.pose_size(), c + i * layout.com_size(),
+                t + i * layout.output_size());
   }
   return batch;
 }
@@ -263,6 +277,7 @@ TrainingResult Train(const TrainingOptions& options) {
   data_options.layout = layout;
   data_options.seed = options.seed;
   data_options.crouch_variants = options.crouch_variants;
+  data_options.hold_out = options.hold_out;
   const DataSet data = BuildDataSet(options.folders, data_options, log);
   if (data.train.empty()) throw std::runtime_error("no training clips");
   log("data set: " + std::to_string(data.train.size()) + " training clips (" +
@@ -395,7 +410,7 @@ TrainingResult Train(const TrainingOptions& options) {
       const size_t end =
           std::min<size_t>(per_epoch, begin + std::max(1, options.batch_size - rollout_count));
       cursor = end;
-      Batch batch = MakeBatch(layout, data.train, train_samples, begin, end);
+      Batch batch = MakeBatch(layout, data.train, train_samples, begin, end, epoch + 1);
       if (rollout_count > 0) {
         Batch r;
         r.history = torch::empty({rollout_count, layout.history, layout.pose_size()});

@@ -46,7 +46,7 @@ TEST(DataSetWindow, HistoryIsThePreviousPosesInThePreviousRootsFrame) {
   const int p = layout.pose_size();
   std::vector<float> history(10 * p), com(layout.com_size()), target(layout.output_size());
   const int t = 25;
-  WriteSample(layout, c, t, history.data(), com.data(), target.data());
+  WriteSample(layout, c, t, false, history.data(), com.data(), target.data());
   // Frame of t-1: origin (2.4, 0, 0), heading 0. History slot k is frame t-10+k.
   for (int k = 0; k < 10; ++k) {
     const int f = t - 10 + k;
@@ -77,7 +77,7 @@ TEST(DataSetWindow, StartOfClipIsPaddedWithTheFirstPose) {
   const DataClip c = HandBuiltClip(layout, 20);
   const int p = layout.pose_size();
   std::vector<float> history(10 * p), com(layout.com_size()), target(layout.output_size());
-  WriteSample(layout, c, 3, history.data(), com.data(), target.data());
+  WriteSample(layout, c, 3, false, history.data(), com.data(), target.data());
   for (int k = 0; k < 7; ++k)
     EXPECT_NEAR(history[k * p], -0.2, 1e-6) << "slot " << k << " repeats frame 0";
   EXPECT_NEAR(history[9 * p], 0.0, 1e-6) << "the last slot is frame 2";
@@ -367,8 +367,8 @@ TEST(RolloutTracks, WithPerfectPredictionsTheSamplesAreTheCapturedOnes) {
   for (int step = 0; step < 30; ++step) {
     tracks.WriteSamples(history.data(), com.data(), target.data());
     for (int i = 0; i < n; ++i) {
-      WriteSample(layout, clips[tracks.clip(i)], tracks.frame(i), expected_history.data(),
-                  expected_com.data(), expected_target.data());
+      WriteSample(layout, clips[tracks.clip(i)], tracks.frame(i), tracks.facing_given(i),
+                  expected_history.data(), expected_com.data(), expected_target.data());
       for (int k = 0; k < h * p; ++k) {
         ASSERT_NEAR(history[i * h * p + k], expected_history[k], 1e-4)
             << "step " << step << " track " << i << " value " << k;

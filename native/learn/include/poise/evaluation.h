@@ -2,10 +2,16 @@
 //
 // For each clip: put it on the floor, conform it to the body the method
 // animates (a model's skeleton; clip_ops.h ConformToSkeleton), extract its
-// COM path, generate from it and compare with the clip, in two settings:
+// COM path, generate from it and compare with the clip, in these settings:
 //   teacher:        the true previous H poses are the history (paper setting 1);
 //   autoregressive: each generated pose feeds the next frame (setting 2),
-//                   starting from the clip's first pose.
+//                   starting from the clip's first pose;
+//   standing:       as a bake runs: from the model's standing pose (facing the
+//                   clip's first heading), on the clip's COM path as captured;
+//   standing-keyed: the same on the COM path keyed the way an animator would
+//                   (keyed_path.h KeyLikeAnAnimator: no step sway).
+// Besides pose errors, every score has the gait measures (gait_metrics.h) of
+// the generated clip and of the capture.
 // Methods: Poise models of either preset, and a nearest-neighbour baseline
 // that copies the training frame whose COM trajectory window (COM at
 // t-20..t+20 in the body frame) is closest.
@@ -15,11 +21,15 @@
 #include <string>
 #include <vector>
 
+#include "poise/gait_metrics.h"
 #include "poise/model.h"
 #include "poise/motion_generator.h"
 #include "poise/motion_metrics.h"
 
 namespace poise {
+
+enum class EvalSetting { kTeacher, kAutoregressive, kStanding, kStandingKeyed };
+const char* EvalSettingName(EvalSetting setting);
 
 struct ClipScore {
   std::string path, category, method, setting;
@@ -30,6 +40,8 @@ struct ClipScore {
   double jerk = 0, jerk_truth = 0;
   int non_finite_frames = 0;
   int out_of_distribution_frames = 0;  // some output more than 6 std from the training mean
+  GaitMeasures gait, gait_truth;
+  double heading_error_deg = 0;  // median Hips heading error against the capture
 };
 
 class NearestNeighbourBaseline;
@@ -41,21 +53,24 @@ class Method {
   virtual std::string name() const = 0;
   // truth: the clip on the floor (for its first pose and, when teacher, history).
   virtual std::vector<RigPose> Generate(const RigClip& truth,
-                                        const std::vector<Eigen::Vector3d>& com, bool teacher,
-                                        int* out_non_finite) const = 0;
+                                        const std::vector<Eigen::Vector3d>& com,
+                                        EvalSetting setting, int* out_non_finite) const = 0;
   // The body the method animates; the clip is conformed to it before scoring.
   virtual RigSkeleton skeleton(const RigClip& truth) const = 0;
   // Frames whose prediction lies far outside the training data (0 if unknown).
   virtual int OutOfDistribution(const std::vector<RigPose>& poses) const { return 0; }
 };
 
+// give_facing: the capture's facing (dataset.h FacingOf) is given to the
+// model (models with facing inputs), as an animator keys the COM empty's
+// rotation.
 std::unique_ptr<Method> MakeModelMethod(std::shared_ptr<const Model> model, std::string name,
-                                        GeneratorOptions options = {});
+                                        GeneratorOptions options = {}, bool give_facing = false);
 // Builds the baseline's table from the clips (every second frame).
 std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string>& training_files);
 
 // Scores one clip with one method in one setting.
-ClipScore ScoreClip(const Method& method, const std::string& path, bool teacher);
+ClipScore ScoreClip(const Method& method, const std::string& path, EvalSetting setting);
 
 // Markdown tables (per category and overall, per method and setting).
 std::string ScoreTables(const std::vector<ClipScore>& scores);

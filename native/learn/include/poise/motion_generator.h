@@ -8,6 +8,12 @@
 // Teacher forcing (the paper's setting 1) is Reset() with the true history
 // before every Step().
 //
+// What the network reads comes from a ControlPath (MakeControlPath): the COM
+// path low-pass filtered as the model was trained (path_filter.h), the
+// facing (given, taken from the direction of travel, or left to the network)
+// and the generator's own gait phase, which it advances by the network's
+// prediction every step (gait_phase.h).
+//
 // Guarantees: the returned pose is always finite (a non-finite prediction is
 // replaced by the previous pose and counted in stats()); COM inputs that jump
 // by more than Options::max_com_speed are clamped along their direction (the
@@ -19,11 +25,18 @@
 #include <memory>
 #include <vector>
 
+#include "poise/com_constraint.h"
 #include "poise/foot_lock.h"
 #include "poise/model.h"
 #include "poise/rig.h"
 
 namespace poise {
+
+// Where the body faces when no facing is given (models with facing inputs).
+enum class FacingMode {
+  kNetwork,  // the network chooses (trained with the facing withheld)
+  kTravel,   // the direction of travel of the COM path, held while it stands
+};
 
 struct GeneratorOptions {
   // Largest COM speed accepted, m/s; faster jumps are clamped (direction kept).
@@ -45,29 +58,55 @@ struct GeneratorOptions {
   // locking. Feet never end below the floor (z = 0): a foot pushed below it
   // is lifted by bending its leg (ApplyComConstraint).
   double com_correction = 1.0;
+  // GenerateMotion only, models that read a filtered COM path: the COM
+  // constraint holds the low-frequency part of the path exactly (the part
+  // the network reads) and lets the body's own faster sway through: the
+  // target of frame f is the filtered path plus (the generated COM minus its
+  // filtered self). A keyed path has no step sway; held to it every frame, a
+  // body has its pelvis sway cancelled by the root, and its planted feet
+  // slide with it. Off: the path itself is the target every frame.
+  bool hold_low_frequency_com = true;
+  // Models with facing inputs, when no facing is given (see FacingMode).
+  FacingMode facing = FacingMode::kTravel;
   // GenerateMotion only (a whole path is known): after generation the motion
   // is low-pass filtered in time (clip_ops.h SmoothClip, Gaussian of this
   // many frames; 0: off) and the COM constraint is applied again, which takes
   // out the frame-to-frame jitter of per-frame predictions (measured as jerk)
   // at the cost of a little detail. The network's history is not filtered.
   double smoothing_frames = 1.5;
-  // GenerateMotion only: after smoothing, feet in contact with the floor are
-  // held still (foot_planting.h PlantFootContacts, using the model's contact
-  // outputs where it has them), the COM path kept. Off by default: measured on
-  // held-out clips it takes foot skating from 49 to 42 cm/s but doubles the
-  // jerk and costs 3.7 deg of joint angle (docs/results.md).
-  bool foot_planting = false;
+  // GenerateMotion only: after smoothing and the COM constraint, feet in
+  // contact with the floor are held still (foot_planting.h
+  // PlantFootContacts, using the model's contact outputs where it has them),
+  // the COM path kept. On by default since the model steps (gait phase):
+  // on the path suite it takes skating at 1.2 m/s from 24 to 10 cm/s and
+  // brings the first step within 0.4 s (docs/results.md). On a model that
+  // glides it cannot help (measured on the model before: 49 -> 42 cm/s at
+  // twice the jerk), so it was off then.
+  bool foot_planting = true;
 };
 
-// The COM constraint (GeneratorOptions::com_correction): moves the root by
-// `strength` times the gap between `com` and the pose's COM; a foot that is
-// then below the floor (z = 0) is lifted onto it by bending its leg (two-bone
-// IK, foot rotation kept), never folding a leg so far that the hip comes
-// closer than 25% of the leg's length to the ankle; root and legs alternate a
-// few times since bending moves the legs' share of the COM. What the legs
-// cannot take lifts the root: the feet never end below the floor.
-void ApplyComConstraint(const RigSkeleton& skeleton, const Eigen::Vector3d& com, double strength,
-                        RigPose* pose);
+// The COM constraint (GeneratorOptions::com_correction) is
+// ApplyComConstraint, in the core (com_constraint.h).
+
+// Everything a bake knows of where the body should go, as the network reads
+// it. Built by MakeControlPath.
+struct ControlPath {
+  std::vector<Eigen::Vector3d> com;        // the path to follow: world, metres, 30 fps
+  std::vector<Eigen::Vector3d> com_input;  // the path the network reads (filtered)
+  std::vector<double> headings;            // facing per frame (radians); empty: not given
+  int clamped_frames = 0;                  // COM samples clamped (max_com_speed)
+};
+
+// Sanitises and filters a COM path for `model`: jumps faster than
+// options.max_com_speed are clamped along their direction (counted); the
+// network's input is the path low-pass filtered as the model was trained.
+// `headings` (radians about Z, 0 facing -Y as the rig rests, pi/2 facing +X)
+// is empty or one per COM sample; when empty and the model reads a facing,
+// options.facing says what it faces. Throws std::invalid_argument naming the
+// sample when a COM sample or heading is not finite or the counts differ.
+ControlPath MakeControlPath(const Model& model, const std::vector<Eigen::Vector3d>& com,
+                            const std::vector<double>& headings = {},
+                            const GeneratorOptions& options = {});
 
 struct GeneratorStats {
   int frames = 0;
@@ -83,16 +122,24 @@ class MotionGenerator {
   // is under `com` (x, y of `com`; the standing height of the model).
   void ResetStanding(const Eigen::Vector3d& com, double heading_radians = 0.0);
   // History from real poses (any count >= 1: shorter histories are padded by
-  // repeating the first pose). Poses are on the model's rig skeleton.
+  // repeating the first pose). Poses are on the model's rig skeleton. The gait
+  // phase is taken from the history's foot contacts (a single pose: the
+  // standing phase, gait_phase.h kGaitStandingPhase).
   void Reset(const std::vector<RigPose>& history);
+  // The gait phase (cycles) the next Step() reads; kGaitStandingPhase after
+  // ResetStanding.
+  void set_phase(double phase) { phase_ = phase; }
+  double phase() const { return phase_; }
 
-  // Predicts the pose at the next frame. `com_path` is the whole known COM path
-  // and `frame` the index of the frame to generate in it (the model may look at
-  // a few future samples, clamped to the end of the path).
-  const RigPose& Step(const std::vector<Eigen::Vector3d>& com_path, int frame);
+  // Predicts the pose at `frame` of `control` (the model may look at future
+  // samples, clamped to the end of the path), follows control.com[frame]
+  // with the COM constraint, and advances the gait phase.
+  const RigPose& Step(const ControlPath& control, int frame);
 
   // The last pose returned by Step() (with the constraints applied).
   const RigPose& pose() const;
+  // The network's own prediction at the last Step() (no constraint).
+  const RigPose& prediction() const { return predicted_; }
   // The COM the last Step() followed (after clamping jumps and non-finite
   // samples).
   const Eigen::Vector3d& com() const { return last_com_; }
@@ -109,7 +156,8 @@ class MotionGenerator {
   std::shared_ptr<const Model> model_;
   GeneratorOptions options_;
   std::vector<RigPose> history_;
-  RigPose output_;
+  RigPose output_, predicted_;
+  double phase_ = 0;
   Eigen::Vector3d last_com_{0, 0, 0};  // the COM the last step followed (or Reset's pose's)
   GeneratorStats stats_;
   Eigen::Vector2d contacts_{0, 0};
@@ -123,6 +171,17 @@ class MotionGenerator {
 // (the function then throws std::runtime_error("cancelled")).
 std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
                                     const std::vector<Eigen::Vector3d>& com_path,
+                                    const std::vector<RigPose>& seed,
+                                    const GeneratorOptions& options = {},
+                                    const std::function<bool(int, int)>& progress = {},
+                                    GeneratorStats* out_stats = nullptr);
+// The same with a facing per COM sample (`headings`, see MakeControlPath;
+// empty: options.facing). Without a seed the body starts standing, facing the
+// first heading. `out_contacts`, when given, receives the model's contact
+// probabilities (left, right) per frame.
+std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
+                                    const std::vector<Eigen::Vector3d>& com_path,
+                                    const std::vector<double>& headings,
                                     const std::vector<RigPose>& seed,
                                     const GeneratorOptions& options = {},
                                     const std::function<bool(int, int)>& progress = {},

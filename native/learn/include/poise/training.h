@@ -36,6 +36,9 @@ struct TrainingOptions {
   double skate_loss_weight = 0;
   bool rollout = true;
   bool crouch_variants = true;
+  // Clips whose path contains any of these are validation clips, never
+  // trained on (a whole subject or skeleton family held out).
+  std::vector<std::string> hold_out;
   bool resume = false;
   bool quiet = false;  // no progress bar
 };

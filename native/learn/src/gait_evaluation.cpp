@@ -1,0 +1,327 @@
+#include "poise/gait_evaluation.h"
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "dataset.h"
+#include "poise/center_of_mass.h"
+#include "poise/kinematics.h"
+#include "poise/path_filter.h"
+
+namespace poise {
+namespace {
+
+// Steady windows for steps per metre: 3 s of walking, 1.5 s of running (the
+// captured runs are short), every half second.
+constexpr int kWalkWindow = 90, kRunWindow = 45, kHop = 15;  // frames
+constexpr double kBinWidth = 0.2;                            // m/s
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t k = v.size();
+  return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
+
+RigClip Slice(const RigClip& clip, int begin, int end) {
+  RigClip out;
+  out.skeleton = clip.skeleton;
+  out.poses.assign(clip.poses.begin() + begin, clip.poses.begin() + end);
+  return out;
+}
+
+double WrapDegrees(double radians) {
+  return std::abs(std::remainder(radians, 2 * M_PI)) * 180 / M_PI;
+}
+
+}  // namespace
+
+std::string GaitKindOf(const std::string& category) {
+  if (category == "run") return "run";
+  if (category == "crouch-walk") return "crouch";
+  if (category == "idle" || category == "turn-in-place") return "stand";
+  if (category == "walk" || category == "walk-style" || category == "walk-turn-start-stop" ||
+      category == "walk-backward" || category == "walk-sideways") {
+    return "walk";
+  }
+  return "other";
+}
+
+double GaitReference::StepsPerMetreAt(double speed) const {
+  if (steps.empty() || speed > steps.back().speed_m_s + 0.3) return NAN;
+  if (speed <= steps.front().speed_m_s) return steps.front().steps_per_m;
+  for (size_t i = 1; i < steps.size(); ++i) {
+    if (speed <= steps[i].speed_m_s) {
+      const double u =
+          (speed - steps[i - 1].speed_m_s) / (steps[i].speed_m_s - steps[i - 1].speed_m_s);
+      return steps[i - 1].steps_per_m + u * (steps[i].steps_per_m - steps[i - 1].steps_per_m);
+    }
+  }
+  return steps.back().steps_per_m;
+}
+
+GaitReference BuildGaitReference(const std::vector<std::string>& files,
+                                 const std::function<void(const std::string&)>& log) {
+  std::map<std::string, std::vector<double>> skating;
+  std::map<int, std::vector<double>> by_bin;
+  for (const std::string& file : files) {
+    const std::string kind = GaitKindOf(CategoryOf(file));
+    if (kind != "walk" && kind != "run" && kind != "crouch") continue;
+    RigClip clip;
+    try {
+      clip = LoadFlooredClip(file);
+    } catch (const std::exception& e) {
+      if (log) log("skipped " + file + ": " + e.what());
+      continue;
+    }
+    const GaitMeasures whole = MeasureGait(clip);
+    if (!std::isnan(whole.skating_cm_s)) skating[kind].push_back(whole.skating_cm_s);
+    // Steps per metre on steady stretches: windows whose speed, over each
+    // half second, stays within 30% of the window's mean.
+    const std::vector<Eigen::Vector3d> com = CenterOfMassTrack(clip);
+    const int kWindow = kind == "run" ? kRunWindow : kWalkWindow;
+    for (int begin = 0; begin + kWindow <= clip.frame_count(); begin += kHop) {
+      const double travel = [&] {
+        double s = 0;
+        for (int f = begin + 1; f < begin + kWindow; ++f)
+          s += (com[f] - com[f - 1]).head<2>().norm();
+        return s;
+      }();
+      const double speed = travel / ((kWindow - 1) / RigClip::kFps);
+      if (speed < 0.4) continue;
+      bool steady = true;
+      for (int f = begin; f + 15 < begin + kWindow; f += 15) {
+        const double part = (com[f + 15] - com[f]).head<2>().norm() * RigClip::kFps / 15;
+        steady = steady && std::abs(part - speed) < 0.3 * speed;
+      }
+      if (!steady) continue;
+      const GaitMeasures g = MeasureGait(Slice(clip, begin, begin + kWindow));
+      if (std::isnan(g.steps_per_m)) continue;
+      by_bin[static_cast<int>(std::floor(speed / kBinWidth))].push_back(g.steps_per_m);
+    }
+  }
+  GaitReference r;
+  for (auto& [kind, values] : skating) {
+    r.skating_cm_s[kind] = Median(values);
+    r.clips[kind] = static_cast<int>(values.size());
+  }
+  for (auto& [bin, values] : by_bin) {
+    if (values.size() < 3) {
+      if (log)
+        log("speed bin " + std::to_string((bin + 0.5) * kBinWidth) + " m/s: only " +
+            std::to_string(values.size()) + " steady windows, left out");
+      continue;
+    }
+    r.steps.push_back({(bin + 0.5) * kBinWidth, Median(values), static_cast<int>(values.size())});
+  }
+  return r;
+}
+
+void SaveGaitReference(const GaitReference& r, const std::string& path) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& b : r.steps) {
+    steps.push_back(
+        {{"speed_m_s", b.speed_m_s}, {"steps_per_m", b.steps_per_m}, {"windows", b.windows}});
+  }
+  const nlohmann::json j = {
+      {"about",
+       "captured gait reference (poise reference): median foot skating per kind over clips, "
+       "and median steps per metre of steady windows (3 s walking, 1.5 s running) per 0.2 m/s "
+       "speed bin; measures of "
+       "gait_metrics.h"},
+      {"skating_cm_s", r.skating_cm_s},
+      {"clips", r.clips},
+      {"steps_per_m", steps}};
+  std::ofstream out(path);
+  out << j.dump(1) << "\n";
+  if (!out) throw std::runtime_error(path + ": cannot write the gait reference");
+}
+
+GaitReference LoadGaitReference(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw std::runtime_error(path + ": no gait reference; write one with `poise reference DIR -o " +
+                             path + "`");
+  }
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    GaitReference r;
+    r.skating_cm_s = j.at("skating_cm_s").get<std::map<std::string, double>>();
+    r.clips = j.value("clips", std::map<std::string, int>{});
+    for (const auto& b : j.at("steps_per_m")) {
+      r.steps.push_back({b.at("speed_m_s"), b.at("steps_per_m"), b.value("windows", 0)});
+    }
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not a gait reference (" + e.what() + ")");
+  }
+}
+
+double MovingSpeed(const std::vector<Eigen::Vector3d>& com) {
+  double sum = 0;
+  int count = 0;
+  for (size_t f = 1; f + 1 < com.size(); ++f) {
+    const double speed = (com[f + 1] - com[f - 1]).head<2>().norm() * RigClip::kFps / 2;
+    if (speed <= GaitMeasures::kMovingSpeed) continue;
+    sum += speed;
+    ++count;
+  }
+  return count ? sum / count : 0;
+}
+
+std::vector<GaitCheck> GaitBars(const std::string& kind, const GaitMeasures& g, double moving_speed,
+                                const GaitReference& reference) {
+  std::vector<GaitCheck> checks;
+  auto add = [&](const std::string& name, double value, double low, double high) {
+    const bool applicable = !std::isnan(low) && !std::isnan(high);
+    checks.push_back(
+        {name, value, low, high, applicable && value >= low && value <= high, applicable});
+  };
+  if (kind == "turn") {
+    // Turning on the spot steps; its feet must not slide.
+    const auto it = reference.skating_cm_s.find("walk");
+    add("skating (cm/s)", std::isnan(g.skating_cm_s) ? 0 : g.skating_cm_s, 0,
+        it == reference.skating_cm_s.end() ? NAN : 1.5 * it->second);
+  } else if (kind == "stand") {
+    add("steps", g.contact_onsets, 0, 0);
+    add("foot motion (cm/s)", g.foot_motion_cm_s, 0, 2);
+    add("heading change (deg)", g.heading_change_deg, 0, 5);
+  } else {
+    const auto it = reference.skating_cm_s.find(kind);
+    const double skate_limit = it == reference.skating_cm_s.end() ? NAN : 1.5 * it->second;
+    add("skating (cm/s)", std::isnan(g.skating_cm_s) ? 0 : g.skating_cm_s, 0, skate_limit);
+    const double steps = reference.StepsPerMetreAt(moving_speed);
+    add("steps per metre", std::isnan(g.steps_per_m) ? 0 : g.steps_per_m, 0.75 * steps,
+        1.25 * steps);
+    add("swing clearance (cm)", std::isnan(g.swing_clearance_cm) ? 0 : g.swing_clearance_cm, 5,
+        1e9);
+    add("first step (s)", std::isnan(g.first_step_s) ? 1e9 : g.first_step_s, -1e9, 0.5);
+  }
+  add("lowest foot (cm)", g.lowest_foot_cm, -1, 1e9);
+  return checks;
+}
+
+bool PathScore::pass() const {
+  for (const GaitCheck& c : checks) {
+    if (c.applicable && !c.pass) return false;
+  }
+  return true;
+}
+
+std::vector<PathScore> EvaluatePathSuite(std::shared_ptr<const Model> model,
+                                         const std::string& method,
+                                         const std::vector<KeyedPath>& suite,
+                                         const GaitReference& reference,
+                                         const GeneratorOptions& options,
+                                         std::vector<RigClip>* out_clips) {
+  const double standing = CenterOfMass(model->skeleton(), model->standing_pose()).z();
+  std::vector<PathScore> scores;
+  for (const KeyedPath& path : suite) {
+    const SampledPath sampled = SamplePath(path, standing);
+    RigClip clip;
+    clip.skeleton = model->skeleton();
+    clip.poses = GenerateMotion(model, sampled.com, sampled.headings, {}, options);
+    PathScore s;
+    s.name = path.name;
+    s.kind = path.kind;
+    s.method = method;
+    s.facing_given = path.facing;
+    s.gait = MeasureGait(clip);
+    s.moving_speed = MovingSpeed(sampled.com);
+    const std::vector<Eigen::Vector3d> own = CenterOfMassTrack(clip);
+    const std::vector<Eigen::Vector3d> own_low = SmoothPath(own, 10, 5);
+    const std::vector<Eigen::Vector3d> asked_low = SmoothPath(sampled.com, 10, 5);
+    std::vector<double> heading_errors;
+    for (size_t f = 0; f < own.size(); ++f) {
+      const double e = (own[f] - sampled.com[f]).norm(), low = (own_low[f] - asked_low[f]).norm();
+      s.com_mean_cm += 100 * e / own.size();
+      s.com_max_cm = std::max(s.com_max_cm, 100 * e);
+      s.com_low_mean_cm += 100 * low / own.size();
+      s.com_low_max_cm = std::max(s.com_low_max_cm, 100 * low);
+      if (path.facing) {
+        heading_errors.push_back(
+            WrapDegrees(HeadingOf(clip.poses[f].local_rotations[kHips]) - sampled.headings[f]));
+      }
+    }
+    if (path.facing) s.heading_error_deg = Median(heading_errors);
+    s.checks = GaitBars(path.kind, s.gait, s.moving_speed, reference);
+    if (path.facing) {
+      s.checks.push_back(
+          {"heading error (deg)", s.heading_error_deg, 0, 20, s.heading_error_deg <= 20});
+    }
+    scores.push_back(std::move(s));
+    if (out_clips) out_clips->push_back(std::move(clip));
+  }
+  return scores;
+}
+
+std::string PathScoreTable(const std::vector<PathScore>& scores) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  out << "| path | method | speed (m/s) | steps/m | skating (cm/s) | clearance (cm) | first step "
+         "(s) | foot motion (cm/s) | heading change / error (deg) | lowest foot (cm) | COM mean / "
+         "max (cm) | low-passed COM mean / max (cm) | bars |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const PathScore& s : scores) {
+    std::string failed, unjudged;
+    for (const GaitCheck& c : s.checks) {
+      if (!c.applicable) {
+        unjudged += (unjudged.empty() ? "" : ", ") + c.name;
+      } else if (!c.pass) {
+        failed += (failed.empty() ? "" : ", ") + c.name;
+      }
+    }
+    if (!unjudged.empty()) unjudged = "; no captured reference for " + unjudged;
+    out << "| " << s.name << " | " << s.method << " | " << s.moving_speed << " | "
+        << s.gait.steps_per_m << " | " << s.gait.skating_cm_s << " | " << s.gait.swing_clearance_cm
+        << " | " << s.gait.first_step_s << " | " << s.gait.foot_motion_cm_s << " | "
+        << s.gait.heading_change_deg;
+    if (s.facing_given) out << " / " << s.heading_error_deg;
+    out << " | " << s.gait.lowest_foot_cm << " | " << s.com_mean_cm << " / " << s.com_max_cm
+        << " | " << s.com_low_mean_cm << " / " << s.com_low_max_cm << " | "
+        << (failed.empty() ? "all met" : "missed: " + failed) << unjudged << " |\n";
+  }
+  return out.str();
+}
+
+std::string PathScoresJson(const std::vector<PathScore>& scores) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const PathScore& s : scores) {
+    nlohmann::json checks = nlohmann::json::array();
+    for (const GaitCheck& c : s.checks) {
+      checks.push_back({{"name", c.name},
+                        {"value", c.value},
+                        {"low", c.limit_low},
+                        {"high", c.limit_high},
+                        {"pass", c.pass},
+                        {"applicable", c.applicable}});
+    }
+    auto num = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+    all.push_back({{"path", s.name},
+                   {"kind", s.kind},
+                   {"method", s.method},
+                   {"facing_given", s.facing_given},
+                   {"moving_speed_m_s", s.moving_speed},
+                   {"steps_per_m", num(s.gait.steps_per_m)},
+                   {"contact_onsets", s.gait.contact_onsets},
+                   {"skating_cm_s", num(s.gait.skating_cm_s)},
+                   {"swing_clearance_cm", num(s.gait.swing_clearance_cm)},
+                   {"first_step_s", num(s.gait.first_step_s)},
+                   {"foot_motion_cm_s", s.gait.foot_motion_cm_s},
+                   {"heading_change_deg", s.gait.heading_change_deg},
+                   {"heading_error_deg", num(s.heading_error_deg)},
+                   {"lowest_foot_cm", s.gait.lowest_foot_cm},
+                   {"com_mean_cm", s.com_mean_cm},
+                   {"com_max_cm", s.com_max_cm},
+                   {"com_low_mean_cm", s.com_low_mean_cm},
+                   {"com_low_max_cm", s.com_low_max_cm},
+                   {"checks", checks},
+                   {"pass", s.pass()}});
+  }
+  return all.dump(1);
+}
+
+}  // namespace poise

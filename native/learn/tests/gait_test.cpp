@@ -1,0 +1,125 @@
+// The gait phase labels, and the shipped model walking a keyed path the way
+// an animator keys one (issue "Walk, don't glide": these bars failed on the
+// model shipped before it: 1.07 steps per metre and 77 cm/s of skating at
+// 1.2 m/s).
+#include <gtest/gtest.h>
+
+#include "gait_phase.h"
+#include "poise/center_of_mass.h"
+#include "poise/gait_evaluation.h"
+#include "poise/gait_metrics.h"
+#include "poise/keyed_path.h"
+#include "poise/motion_generator.h"
+
+namespace poise {
+namespace {
+
+// Left touch-downs every `period` frames, right ones half a period later.
+std::vector<std::array<float, 2>> Alternating(int frames, int period, int first = 10) {
+  std::vector<std::array<float, 2>> c(frames, {0.f, 0.f});
+  for (int f = 0; f < frames; ++f) {
+    for (int side = 0; side < 2; ++side) {
+      const int local = f - first - side * period / 2;
+      if (local >= 0 && local % period < period * 6 / 10) c[f][side] = 1.f;
+    }
+  }
+  return c;
+}
+
+TEST(GaitPhase, LeftTouchDownsAreWholeCyclesAndRightOnesHalves) {
+  const int period = 30;
+  const auto phase = GaitPhase(Alternating(200, period));
+  // Touch-downs: left at 10, 40, 70...; right at 25, 55, 85...
+  EXPECT_NEAR(phase[10], 0.0, 1e-12);
+  EXPECT_NEAR(phase[25], 0.5, 1e-12);
+  EXPECT_NEAR(phase[40], 1.0, 1e-12);
+  EXPECT_NEAR(phase[100], 3.0, 1e-12);
+  EXPECT_NEAR(phase[47], 1.0 + 7.0 / 30, 1e-12) << "linear in between";
+  const auto rate = GaitPhaseRate(phase);
+  EXPECT_NEAR(rate[60], 1.0 / period, 1e-12);
+  // The clip starts in the left foot's swing: the phase runs back at the
+  // first step's rate, for at most a swing.
+  EXPECT_NEAR(phase[5], -5.0 / 30, 1e-12);
+  EXPECT_NEAR(phase[0], -10.0 / 30, 1e-12);
+}
+
+TEST(GaitPhase, AWalkFromStandingStartsItsClockAtTheFirstLiftOff) {
+  // Both feet down for 40 frames; the left lifts (last contact frame 39) and
+  // lands at 52, then a walk.
+  std::vector<std::array<float, 2>> c(40, {1.f, 1.f});
+  for (int f = 40; f < 52; ++f) c.push_back({0.f, 1.f});
+  const auto walk = Alternating(100, 30, 0);
+  c.insert(c.end(), walk.begin(), walk.end());
+  const auto phase = GaitPhase(c);
+  EXPECT_NEAR(phase[0], -kGaitSwing, 1e-12) << "standing before the swing holds";
+  EXPECT_NEAR(phase[39], -kGaitSwing, 1e-12);
+  EXPECT_NEAR(phase[52], 0.0, 1e-12) << "the left touch-down";
+  EXPECT_NEAR(phase[46], -kGaitSwing * 6 / 13, 1e-12) << "linear over the swing";
+  EXPECT_NEAR(std::remainder(phase[0] - kGaitStandingPhase, 0.5), 0, 1e-12)
+      << "standing is where a bake from standing starts (modulo a step)";
+}
+
+TEST(GaitPhase, StandingBetweenStepsSettlesThenHolds) {
+  // Steps, 3 s of standing (both feet down), steps again.
+  auto c = Alternating(100, 30);
+  std::vector<std::array<float, 2>> still(90, {1.f, 1.f});
+  auto again = Alternating(100, 30, 0);
+  c.insert(c.end(), still.begin(), still.end());
+  c.insert(c.end(), again.begin(), again.end());
+  const auto phase = GaitPhase(c);
+  // In the middle of the standing the phase does not move, and it is a
+  // touch-down plus kGaitSettle.
+  EXPECT_NEAR(phase[140], phase[160], 1e-12);
+  EXPECT_NEAR(GaitPhaseRate(phase)[150], 0.0, 1e-12);
+  EXPECT_NEAR(std::remainder(phase[150] - kGaitSettle, 0.5), 0, 1e-12);
+  // And it never runs backwards.
+  for (size_t f = 1; f < phase.size(); ++f) EXPECT_GE(phase[f], phase[f - 1] - 1e-12) << f;
+}
+
+TEST(GaitPhase, NoStepsIsAConstantPhase) {
+  const auto phase = GaitPhase(std::vector<std::array<float, 2>>(50, {1.f, 1.f}));
+  for (double p : phase) EXPECT_EQ(p, 0.0);
+}
+
+// 1 s standing, an ease to 1.3 m/s over 1 s, then 1.3 m/s for the rest of
+// 10 s, keyed every 0.25 s along -Y (the way the rig faces at rest).
+KeyedPath SmoothWalk(double speed) {
+  KeyedPath path;
+  path.name = "smooth walk";
+  double s = 0, v = 0;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.25 * k;
+    path.keys.push_back({t, {0, -s, 0}});
+    // Integrate the next quarter second finely.
+    for (int i = 0; i < 25; ++i) {
+      const double u = std::clamp((t + 0.01 * i - 1.0) / 1.0, 0.0, 1.0);
+      v = speed * u * u * (3 - 2 * u);
+      s += v * 0.01;
+    }
+  }
+  return path;
+}
+
+TEST(ShippedModel, WalksASmoothKeyedPathFromStandingWithPlantedSteps) {
+  const auto model = Model::Load(POISE_SHIPPED_MODEL);
+  const GaitReference reference = LoadGaitReference(POISE_GAIT_REFERENCE);
+  const double standing = CenterOfMass(model->skeleton(), model->standing_pose()).z();
+  const SampledPath sampled = SamplePath(SmoothWalk(1.3), standing);
+  ASSERT_EQ(sampled.com.size(), 301u);
+  RigClip clip;
+  clip.skeleton = model->skeleton();
+  clip.poses = GenerateMotion(model, sampled.com, {});
+  const GaitMeasures g = MeasureGait(clip);
+  const double speed = MovingSpeed(sampled.com);
+  const double steps = reference.StepsPerMetreAt(speed);
+  ASSERT_FALSE(std::isnan(steps));
+  EXPECT_GE(g.steps_per_m, 0.75 * steps) << "a glide takes too few steps";
+  EXPECT_LE(g.steps_per_m, 1.25 * steps) << "a shuffle takes too many";
+  EXPECT_LE(g.skating_cm_s, 1.5 * reference.skating_cm_s.at("walk")) << "planted feet slide";
+  EXPECT_GE(g.swing_clearance_cm, 5) << "feet must lift off the floor";
+  EXPECT_LE(g.first_step_s, 0.5) << "the first step comes within half a second";
+  EXPECT_GE(g.lowest_foot_cm, -1);
+}
+
+}  // namespace
+}  // namespace poise
