@@ -3,11 +3,17 @@
 Checks: a new action with a key at every frame for the root and all 15 bones
 (the previous action kept); the armature's COM, computed here from pose-bone
 world positions with the rig masses, equals the core's COM of the baked
-action (1e-5 m) and follows the empty (--com-mean-cm / --com-max-cm); the
-feet stay near the floor; nothing else in the scene changed. Run at 30 fps
-and at 24 fps (resampled to 30 and back).
+action (1e-5 m); its low-frequency part follows the empty exactly (the COM
+constraint holds the path low-passed and lets the body's own step sway
+through: --com-low-cm), the sway stays within --com-max-cm; the feet stay
+on the floor; each foot's contact F-curve matches the contacts computed here
+from the pose bones (lowest foot point under 2.5 cm in this frame and the
+next); the panel's skating is the issue's bar (1.5 x the captured walk's);
+nothing else in the scene changed. Run at 30 fps and at 24 fps (resampled to
+30 and back).
 """
 
+import math
 import os
 import sys
 
@@ -22,16 +28,73 @@ import demo_scene  # noqa: E402
 
 
 def extra_args(parser):
-    # Bounds reached by the shipped model (docs/results.md): the COM follows
-    # the empty exactly while walking and standing; in the 25 cm crouch the
-    # model lowers the body only part of the way and the feet may not go
-    # through the floor, so the COM stays up to ~10 cm above the empty there.
-    parser.add_argument("--com-mean-cm", type=float, default=3.0)
-    parser.add_argument("--com-max-cm", type=float, default=15.0)
+    # Bounds of the design, met by the shipped model (docs/results.md).
+    # The demo measures 0.63 / 2.3 cm low-passed and 5.9 cm with the sway,
+    # most of it in its abrupt 0.4 s starts and its crouch.
+    parser.add_argument("--com-low-mean-cm", type=float, default=0.9,
+                        help="mean low-passed COM error (the part the constraint holds)")
+    parser.add_argument("--com-low-cm", type=float, default=3.0,
+                        help="largest low-passed COM error")
+    parser.add_argument("--com-max-cm", type=float, default=7.0,
+                        help="largest COM error with the body's own sway")
     parser.add_argument("--foot-high-cm", type=float, default=12.0,
                         help="largest height of the lowest foot point in any frame")
-    parser.add_argument("--foot-low-cm", type=float, default=-3.0,
+    parser.add_argument("--foot-low-cm", type=float, default=-1.0,
                         help="lowest a foot may go below the floor")
+    parser.add_argument("--walk-skating-cm-s", type=float, default=24.7,
+                        help="the gait bar for the first walk: 1.5 x the captured walk's")
+    parser.add_argument("--crouch-skating-cm-s", type=float, default=50.7,
+                        help="the gait bar for the whole scene, which ends in a crouching "
+                        "walk: 1.5 x the captured crouch walk's")
+
+
+def low_pass(track, fps, sigma_s=1.0 / 3):
+    """Gaussian low-pass of (N, 3) over time (edges held), as the core's
+    path_filter (10 frames at 30 fps, horizontally)."""
+    sigma = sigma_s * fps
+    radius = int(math.ceil(3 * sigma))
+    kernel = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
+    kernel /= kernel.sum()
+    padded = np.concatenate([np.repeat(track[:1], radius, 0), track,
+                             np.repeat(track[-1:], radius, 0)])
+    return np.stack([np.convolve(padded[:, i], kernel, mode="valid") for i in range(3)], 1)
+
+
+def pose_bone_feet(armature, frames):
+    """Per frame and foot, from Blender's pose bones: the ankle (head) and toe
+    end (tail) in world space, (N, 2, 2, 3)."""
+    from poise import rig_math
+    scene = bpy.context.scene
+    matrix = armature.matrix_world
+    out = []
+    for frame in frames:
+        scene.frame_set(int(frame))
+        row = []
+        for foot in rig_math.FEET:
+            bone = armature.pose.bones[rig_math.JOINTS[foot]]
+            row.append([tuple(matrix @ bone.head), tuple(matrix @ bone.tail)])
+        out.append(row)
+    return np.array(out)
+
+
+def contacts_and_skating(feet, fps):
+    """The gait issue's measures, computed here independently of the core:
+    contact = the lowest foot point under 2.5 cm in this frame and the next;
+    skating = that point's (the lower one in the first frame) horizontal speed
+    over each foot's contact pairs, averaged over the feet (cm/s)."""
+    lowest = feet[:, :, :, 2].argmin(axis=2)  # (N, 2): 0 ankle, 1 toe
+    height = feet[:, :, :, 2].min(axis=2)
+    low = height < 0.025
+    contact = low & np.concatenate([low[1:], low[-1:]])
+    speeds = []
+    for side in range(2):
+        pairs = [k for k in range(len(feet) - 1) if contact[k, side]]
+        if not pairs:
+            continue
+        step = [np.linalg.norm(feet[k + 1, side, lowest[k, side], :2]
+                               - feet[k, side, lowest[k, side], :2]) * fps for k in pairs]
+        speeds.append(np.mean(step) * 100)
+    return contact, (np.mean(speeds) if speeds else 0.0)
 
 
 def pose_bone_com(armature, frames):
@@ -108,19 +171,52 @@ def bake_scene(args, fps):
                   % conversion)
     target = action_io.sample_world_location(scene, empty, frames)
     error = np.linalg.norm(com_blender - target, axis=1) * 100
+    low_error = np.linalg.norm(low_pass(com_blender, fps) - low_pass(target, fps), axis=1) * 100
     stats = armature.poise
     print("fps %d: %d frames baked in %.2f s; COM error mean %.2f cm, max %.2f cm "
-          "(panel: %.2f / %.2f); lowest foot point %.1f..%.1f cm; foot skating %.1f cm/s; "
-          "conversion %.1e m" % (fps, len(frames), stats.bake_seconds, error.mean(),
-                                 error.max(), stats.com_error_mean_cm, stats.com_error_max_cm,
-                                 low.min() * 100, low.max() * 100, stats.foot_skate_cm_s,
-                                 conversion))
+          "(panel: %.2f / %.2f), low-passed mean %.3f cm, max %.3f cm; lowest foot point "
+          "%.1f..%.1f cm; foot skating %.1f cm/s; conversion %.1e m"
+          % (fps, len(frames), stats.bake_seconds, error.mean(), error.max(),
+             stats.com_error_mean_cm, stats.com_error_max_cm, low_error.mean(), low_error.max(),
+             low.min() * 100, low.max() * 100, stats.foot_skate_cm_s, conversion))
     support.check(abs(error.mean() - stats.com_error_mean_cm) < 0.05,
                   "the panel's COM error disagrees with the measured one")
-    support.check(error.mean() < args.com_mean_cm and error.max() < args.com_max_cm,
-                  "COM does not follow the empty: mean %.2f cm (bound %.1f), max %.2f cm "
-                  "(bound %.1f)" % (error.mean(), args.com_mean_cm, error.max(),
-                                    args.com_max_cm))
+    support.check(low_error.mean() < args.com_low_mean_cm and low_error.max() < args.com_low_cm,
+                  "the low-passed COM does not follow the empty: mean %.2f cm, max %.2f cm "
+                  "(bounds %.2f, %.2f)" % (low_error.mean(), low_error.max(),
+                                           args.com_low_mean_cm, args.com_low_cm))
+    support.check(error.max() < args.com_max_cm,
+                  "the COM strays %.2f cm from the empty (bound %.1f)"
+                  % (error.max(), args.com_max_cm))
+    support.check(0 < stats.foot_skate_cm_s < args.crouch_skating_cm_s,
+                  "foot skating %.1f cm/s, the bar is %.1f"
+                  % (stats.foot_skate_cm_s, args.crouch_skating_cm_s))
+    # The contact F-curves, one per foot, against the pose bones' own contacts.
+    curves = {fc.data_path: fc for fc in action.fcurves}
+    keyed = []
+    for prop in core.CONTACT_PROPERTIES:
+        fc = curves.get('["%s"]' % prop)
+        support.check(fc is not None, "no contact F-curve %s" % prop)
+        support.check(prop in armature.keys(), "the armature has no property %s" % prop)
+        keyed.append([fc.evaluate(f) > 0.5 for f in frames])
+    keyed = np.array(keyed).T
+    if fps == 30:
+        feet = pose_bone_feet(armature, frames)
+        measured, skating = contacts_and_skating(feet, fps)
+        agree = (keyed == measured).mean()
+        support.check(agree > 0.99, "the contact F-curves agree with the pose bones on only "
+                      "%.1f%% of the frames" % (100 * agree))
+        support.check(abs(skating - stats.foot_skate_cm_s) < 0.5,
+                      "skating from the pose bones %.2f cm/s, the panel says %.2f"
+                      % (skating, stats.foot_skate_cm_s))
+        walk = frames < frames[0] + demo_scene.FIRST_WALK_END * fps
+        _, walk_skating = contacts_and_skating(feet[walk], fps)
+        print("skating over the first walk: %.1f cm/s" % walk_skating)
+        support.check(walk_skating < args.walk_skating_cm_s,
+                      "the first walk skates %.1f cm/s, the bar is %.1f"
+                      % (walk_skating, args.walk_skating_cm_s))
+    support.check(keyed[:, 0].any() and not keyed[:, 0].all(),
+                  "the left foot's contact never changes: no step")
     support.check(low.min() * 100 > args.foot_low_cm,
                   "a foot goes %.1f cm below the floor" % (-low.min() * 100))
     support.check(low.max() * 100 < args.foot_high_cm,

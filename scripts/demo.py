@@ -34,7 +34,6 @@ BODY_RADIUS = {
     "RightUpLeg": 0.065, "RightLeg": 0.05, "RightFoot": 0.04,
 }
 PANEL_SIZE = (360, 480)
-STRIP_TIMES = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0)  # seconds
 
 
 def parse_args():
@@ -46,6 +45,14 @@ def parse_args():
     parser.add_argument("--model", default="", help="model file (default: the shipped one)")
     parser.add_argument("--addon-dir", default=os.path.join(REPO, "addon"))
     parser.add_argument("--fps", type=int, default=30)
+    parser.add_argument("--path", default="",
+                        help="bake this path of native/paths/suite.json instead of the demo "
+                        "scene (e.g. sidestep_left_0.8)")
+    parser.add_argument("--strip-times", default="0,1,2,3,4,5,6",
+                        help="seconds of the film strip's panels, comma-separated")
+    parser.add_argument("--view", choices=("side", "front"), default="side",
+                        help="film strip camera: from the character's left (side) or in "
+                        "front of it (front)")
     return parser.parse_args(argv)
 
 
@@ -53,6 +60,36 @@ def material(name, color):
     mat = bpy.data.materials.new(name)
     mat.diffuse_color = color
     return mat
+
+
+def add_footprints(armature, contacts, frames):
+    """A flat dark print on the floor where each foot touches down (the first
+    frame of each of its contacts), turned the way the foot points."""
+    from poise import rig_math
+    scene = bpy.context.scene
+    mesh = bpy.data.meshes.new("Footprint")
+    mesh.from_pydata([(-0.045, -0.11, 0), (0.045, -0.11, 0), (0.045, 0.11, 0),
+                      (-0.045, 0.11, 0)], [], [(0, 1, 2, 3)])
+    mat = material("Footprint", (0.12, 0.12, 0.14, 1.0))
+    matrix = armature.matrix_world
+    count = 0
+    for side, foot in enumerate(rig_math.FEET):
+        bone_name = rig_math.JOINTS[foot]
+        for k in range(1, len(frames)):
+            if not contacts[k, side] or contacts[k - 1, side]:
+                continue
+            scene.frame_set(int(frames[k]))
+            bone = armature.pose.bones[bone_name]
+            head, tail = matrix @ bone.head, matrix @ bone.tail
+            middle = 0.5 * (head + tail)
+            along = tail - head
+            obj = bpy.data.objects.new("Footprint_%s_%d" % (bone_name, k), mesh)
+            obj.active_material = mat
+            obj.location = (middle.x, middle.y, 0.002)
+            obj.rotation_euler = (0.0, 0.0, math.atan2(-along.x, along.y))
+            scene.collection.objects.link(obj)
+            count += 1
+    return count
 
 
 def add_bodies(armature, empty):
@@ -93,11 +130,14 @@ def add_bodies(armature, empty):
     collection.objects.link(marker)
     marker.parent = empty
     floor_mesh = bpy.data.meshes.new("Floor")
-    floor_mesh.from_pydata([(-3, 3, 0), (3, 3, 0), (3, -12, 0), (-3, -12, 0)], [],
+    floor_mesh.from_pydata([(-8, 8, 0), (8, 8, 0), (8, -16, 0), (-8, -16, 0)], [],
                            [(0, 1, 2, 3)])
     floor = bpy.data.objects.new("Floor", floor_mesh)
     floor.active_material = material("Floor", (0.6, 0.6, 0.62, 1.0))
     collection.objects.link(floor)
+
+
+ELEVATION = math.radians(20.0)  # the camera looks down this much, so footprints show
 
 
 def setup_render(scene):
@@ -117,21 +157,28 @@ def setup_render(scene):
         scene.camera = camera
     camera.data.type = 'ORTHO'
     camera.data.ortho_scale = 2.3
-    # Looking along -X at the character's left side, 10 degrees from above
-    # so that the floor shows.
-    camera.rotation_euler = (math.radians(80.0), 0.0, math.pi / 2)
     return camera
 
 
-def render_strip(scene, camera, empty, path):
+def render_strip(scene, camera, empty, path, times, view):
     fps = scene.render.fps / scene.render.fps_base
     panels = []
+    rise = 0.85 + 6.0 * math.tan(ELEVATION)
+    if view == "side":
+        # Looking along -X at the character's left side.
+        camera.rotation_euler = (math.pi / 2 - ELEVATION, 0.0, math.pi / 2)
+    else:
+        # Looking along +Y at the character's front (it faces -Y at rest).
+        camera.rotation_euler = (math.pi / 2 - ELEVATION, 0.0, 0.0)
     with tempfile.TemporaryDirectory() as tmp:
-        for k, t in enumerate(STRIP_TIMES):
+        for k, t in enumerate(times):
             frame = min(scene.frame_start + int(round(t * fps)), scene.frame_end)
             scene.frame_set(frame)
             com = empty.matrix_world.translation
-            camera.location = (com.x + 6.0, com.y, 0.85 + 6.0 * math.tan(math.radians(10.0)))
+            if view == "side":
+                camera.location = (com.x + 6.0, com.y, rise)
+            else:
+                camera.location = (com.x, com.y - 6.0, rise)
             scene.render.filepath = os.path.join(tmp, "panel_%d.png" % k)
             bpy.ops.render.render(write_still=True)
             image = bpy.data.images.load(scene.render.filepath)
@@ -161,7 +208,11 @@ def main():
     if not os.path.exists(model):
         raise SystemExit("demo: model %s is missing (train it or pass --model)" % model)
     context = bpy.context
-    armature, empty = demo_scene.build(context, fps=args.fps, model_path=model)
+    if args.path:
+        armature, empty = demo_scene.build_suite_path(context, args.path, fps=args.fps,
+                                                      model_path=model)
+    else:
+        armature, empty = demo_scene.build(context, fps=args.fps, model_path=model)
     context.view_layer.objects.active = empty
     result = core.bake(context, armature=armature, model_path=model)
     scene = context.scene
@@ -172,13 +223,18 @@ def main():
     standing = (seconds > demo_scene.FIRST_WALK_END + 0.4) & (seconds < demo_scene.STOP_END)
     low = seconds > demo_scene.DURATION - 0.8
     drop = {name: 100 * (result[name][standing, 2].mean() - result[name][low, 2].mean())
-            for name in ("target", "com")}
+            if not args.path else 0.0 for name in ("target", "com")}
+    gait = result["gait"]
     summary = {
         "frames": result["frames"], "fps": args.fps,
         "bake_seconds": round(result["seconds"], 3),
         "com_error_mean_cm": round(result["com_error_mean_cm"], 3),
         "com_error_max_cm": round(result["com_error_max_cm"], 3),
         "foot_skate_cm_s": round(result["foot_skate_cm_s"], 2),
+        "steps": gait["contact_onsets"], "steps_per_m": round(gait["steps_per_m"], 2),
+        "swing_clearance_cm": round(gait["swing_clearance_cm"], 1),
+        "lowest_foot_cm": round(gait["lowest_foot_cm"], 2),
+        "first_step_s": round(gait["first_step_s"], 2),
         "crouch_asked_cm": round(drop["target"], 2),
         "crouch_followed_cm": round(drop["com"], 2),
         "clamped_com_frames": result["clamped_com_frames"],
@@ -191,11 +247,14 @@ def main():
         json.dump(summary, f, indent=2)
 
     add_bodies(armature, empty)
+    prints = add_footprints(armature, result["contacts"], frames)
+    print("DEMO %d footprints" % prints)
     camera = setup_render(scene)
     scene.frame_set(scene.frame_start)
     os.makedirs(os.path.dirname(os.path.abspath(args.blend)), exist_ok=True)
     bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.blend))
-    render_strip(scene, camera, empty, os.path.abspath(args.preview))
+    times = [float(t) for t in args.strip_times.split(",")]
+    render_strip(scene, camera, empty, os.path.abspath(args.preview), times, args.view)
     print("DEMO saved %s, preview %s" % (args.blend, args.preview))
 
 

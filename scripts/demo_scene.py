@@ -3,9 +3,15 @@ the bake benchmark.
 
 The COM empty walks 3 m forward (-Y, the rig's facing) at about 1.2 m/s,
 stops for 1 s, then walks on while lowering the COM by 25 cm into a crouch.
+
+build_suite_path() keys the empty along a path of the keyed path suite
+(native/paths/suite.json) instead: its location and, where the path gives
+the facing, its Z rotation, with Blender's Bezier keys.
 """
 
+import json
 import math
+import os
 
 import bpy
 import numpy as np
@@ -85,4 +91,32 @@ def build(context, fps=30, duration=DURATION, model_path=""):
     empty = context.view_layer.objects.active
     armature = empty.poise.armature
     key_path(empty, scene, np.array(empty.location), duration=duration)
+    return armature, empty
+
+
+SUITE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "native", "paths",
+                     "suite.json")
+
+
+def build_suite_path(context, name, fps=30, model_path=""):
+    """A clean scene with the COM rig, its empty keyed along suite path `name`
+    (keys relative to where Add COM rig put the empty); returns (armature,
+    empty)."""
+    with open(SUITE) as f:
+        paths = {p["name"]: p for p in json.load(f)["paths"]}
+    if name not in paths:
+        raise SystemExit("no path %r in %s (there are: %s)" % (name, SUITE, ", ".join(paths)))
+    path = paths[name]
+    armature, empty = build(context, fps=fps, duration=1.0, model_path=model_path)
+    scene = context.scene
+    start = np.array(empty.location)
+    empty.animation_data.action = bpy.data.actions.new(empty.name + "Path")
+    for key in path["keys"]:
+        frame = scene.frame_start + key[0] * fps
+        empty.location = tuple(start + np.array(key[1:4]))
+        empty.keyframe_insert("location", frame=frame)
+        if path.get("facing"):
+            empty.rotation_euler = (0.0, 0.0, math.radians(key[4]))
+            empty.keyframe_insert("rotation_euler", index=2, frame=frame)
+    scene.frame_end = scene.frame_start + int(math.ceil(path["keys"][-1][0] * fps - 1e-6))
     return armature, empty

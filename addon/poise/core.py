@@ -256,6 +256,11 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     else:
         root, rotations = rig_math.resample(result["root"], result["rotations"],
                                             (frames - start) * RIG_FPS / fps)
+        # Interpolating between the 30 fps poses can dip a planted foot into
+        # the floor: lift it back (the generator's floor is the armature's
+        # z = 0).
+        root, rotations = module.lift_feet_onto_floor(model.rest_offsets, model.end_offsets,
+                                                      root, rotations)
     location, basis = rest.to_pose_bones(root, rotations)
     action = action_io.build_rig_action(armature.name + ".poise_bake", frames, location, basis)
     try:

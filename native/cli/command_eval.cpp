@@ -44,6 +44,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
     std::vector<std::string> inputs, baseline_data;
     std::vector<std::string> settings{"teacher", "autoregressive", "standing", "standing-keyed"};
     bool held_out_only = false, ablations = false, facing = false, network_facing = false;
+    bool foot_planting = GeneratorOptions().foot_planting;
   };
   auto a = std::make_shared<Args>();
   app->add_option("FILES_OR_DIRS", a->inputs, "BVH clips or folders to evaluate")
@@ -64,6 +65,8 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
                   "standing-keyed (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember({"teacher", "autoregressive", "standing", "standing-keyed"}));
+  app->add_flag("!--no-foot-planting", a->foot_planting,
+                "run the models without foot planting (as before it was on by default)");
   app->add_flag("--facing", a->facing,
                 "also run the model given the capture's facing (\"+facing\"), as a keyed "
                 "rotation of the COM empty gives it");
@@ -93,8 +96,10 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            std::vector<PathScore> scores;
            const std::string name = model->preset() == "paper" ? "paper" : "poise";
            std::cerr << "path suite " << suite_path << ": " << suite.size() << " paths\n";
+           GeneratorOptions base;
+           base.foot_planting = a->foot_planting;
            std::vector<RigClip> clips;
-           for (const PathScore& s : EvaluatePathSuite(model, name, suite, reference, {}, &clips))
+           for (const PathScore& s : EvaluatePathSuite(model, name, suite, reference, base, &clips))
              scores.push_back(s);
            if (!a->tracks.empty()) {
              std::filesystem::create_directories(a->tracks);
@@ -106,20 +111,20 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
              std::cerr << "wrote " << suite.size() << " tracks to " << a->tracks << "\n";
            }
            if (a->ablations) {
-             GeneratorOptions planted;
-             planted.foot_planting = !GeneratorOptions().foot_planting;
+             GeneratorOptions planted = base;
+             planted.foot_planting = !base.foot_planting;
              for (const PathScore& s : EvaluatePathSuite(
                       model, name + (planted.foot_planting ? " +foot-plant" : " no foot-plant"),
                       suite, reference, planted))
                scores.push_back(s);
-             GeneratorOptions hard;
+             GeneratorOptions hard = base;
              hard.hold_low_frequency_com = false;
              for (const PathScore& s :
                   EvaluatePathSuite(model, name + " hard COM", suite, reference, hard))
                scores.push_back(s);
            }
            if (a->network_facing) {
-             GeneratorOptions network;
+             GeneratorOptions network = base;
              network.facing = FacingMode::kNetwork;
              for (const PathScore& s :
                   EvaluatePathSuite(model, name + " network facing", suite, reference, network))
@@ -127,7 +132,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            }
            if (!a->paper_model.empty()) {
              auto paper = Model::Load(a->paper_model);
-             for (const PathScore& s : EvaluatePathSuite(paper, "paper", suite, reference))
+             for (const PathScore& s : EvaluatePathSuite(paper, "paper", suite, reference, base))
                scores.push_back(s);
            }
            std::cout << PathScoreTable(scores);
@@ -146,10 +151,13 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
          }
          const std::vector<std::string> held_out = model->validation_clips();
          std::vector<std::unique_ptr<Method>> methods;
-         methods.push_back(MakeModelMethod(model, model->preset() == "paper" ? "paper" : "poise"));
-         if (a->facing) methods.push_back(MakeModelMethod(model, "poise +facing", {}, true));
+         GeneratorOptions base;
+         base.foot_planting = a->foot_planting;
+         methods.push_back(
+             MakeModelMethod(model, model->preset() == "paper" ? "paper" : "poise", base));
+         if (a->facing) methods.push_back(MakeModelMethod(model, "poise +facing", base, true));
          if (a->network_facing) {
-           GeneratorOptions network;
+           GeneratorOptions network = base;
            network.facing = FacingMode::kNetwork;
            methods.push_back(MakeModelMethod(model, "poise network facing", network));
          }
@@ -178,7 +186,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            // and with the same COM constraint and smoothing as Poise, so the
            // comparison is of the networks; its raw output is measured too.
            auto paper = Model::Load(a->paper_model);
-           methods.push_back(MakeModelMethod(paper, "paper"));
+           methods.push_back(MakeModelMethod(paper, "paper", base));
            GeneratorOptions raw;
            raw.com_correction = 0;
            raw.smoothing_frames = 0;

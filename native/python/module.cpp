@@ -24,6 +24,7 @@
 
 #include "poise/bvh.h"
 #include "poise/center_of_mass.h"
+#include "poise/com_constraint.h"
 #include "poise/gait_metrics.h"
 #include "poise/joint_map.h"
 #include "poise/kinematics.h"
@@ -462,6 +463,18 @@ PYBIND11_MODULE(_poise, m) {
       py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
       "The gait measures of a motion at 30 fps on the floor z = 0 (skating over contact\n"
       "frames, steps per metre, swing clearance, ...) and its contacts (N, 2).");
+  m.def(
+      "lift_feet_onto_floor",
+      [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
+        const RigSkeleton skeleton = SkeletonFromArrays(offsets, ends);
+        std::vector<RigPose> poses = PosesFromArrays(root, rotations, "root", "rotations");
+        for (RigPose& pose : poses) LiftFeetOntoFloor(skeleton, &pose);
+        auto [out_root, out_rotations] = PosesToArrays(poses);
+        return py::make_tuple(out_root, out_rotations);
+      },
+      py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
+      "(root, rotations) with every foot below the floor z = 0 lifted onto it by bending its\n"
+      "leg (com_constraint.h): for motion resampled between frames, whose feet can dip.");
   m.def(
       "facing_headings",
       [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {

@@ -14,6 +14,8 @@
 namespace poise {
 namespace {
 
+constexpr int kPlantingRounds = 8;
+
 struct Contact {
   int begin = 0, end = 0;  // frames [begin, end)
   Eigen::Vector3d ankle{0, 0, 0};
@@ -166,7 +168,9 @@ FootPlantingStats PlantFootContacts(RigClip* clip, const std::vector<Eigen::Vect
     if (holds[f][0].weight <= 0 && holds[f][1].weight <= 0) continue;
     RigPose& pose = clip->poses[f];
     const Eigen::Vector3d com = CenterOfMass(skeleton, pose);
-    for (int round = 0; round < 3; ++round) {
+    // Legs to the holds, the root to the COM, until the COM is back within
+    // half a millimetre (each round leaves about a third of the gap).
+    for (int round = 0; round < kPlantingRounds; ++round) {
       for (int side = 0; side < 2; ++side) {
         const Hold& h = holds[f][side];
         if (h.weight <= 0) continue;
@@ -180,11 +184,12 @@ FootPlantingStats PlantFootContacts(RigClip* clip, const std::vector<Eigen::Vect
         pose.local_rotations[foot] =
             (solved.rotations[upleg + 1].conjugate() * rotation).normalized();
       }
-      if (round == 2) break;
-      pose.root_position += com - CenterOfMass(skeleton, pose);
+      // Moving the root may have pushed a free foot into the floor.
+      LiftFeetOntoFloor(skeleton, &pose);
+      const Eigen::Vector3d gap = com - CenterOfMass(skeleton, pose);
+      if (gap.norm() < 5e-4 || round + 1 == kPlantingRounds) break;
+      pose.root_position += gap;
     }
-    // Moving the root may have pushed a free foot into the floor.
-    LiftFeetOntoFloor(skeleton, &pose);
   }
   return stats;
 }

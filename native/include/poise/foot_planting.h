@@ -21,8 +21,8 @@
 //  - the legs reach the held ankles with two-bone IK (leg_ik.h); a leg that
 //    cannot reach gets as close as it can. Moving the legs moves the COM, so
 //    the root is then shifted to put the COM back where it was and the legs
-//    are solved again (twice): the COM path of the clip is kept to well under
-//    a millimetre (checked by the tests). A free foot the root's move pushed
+//    are solved again, until the COM is back within half a millimetre (at
+//    most 8 rounds; checked by the tests). A free foot the root's move pushed
 //    into the floor is lifted onto it (com_constraint.h LiftFeetOntoFloor).
 #pragma once
 
