@@ -3,17 +3,16 @@
 Checks: a new action with a key at every frame for the root and all 15 bones
 (the previous action kept); the armature's COM, computed here from pose-bone
 world positions with the rig masses, equals the core's COM of the baked
-action (1e-5 m); its low-frequency part follows the empty exactly (the COM
-constraint holds the path low-passed and lets the body's own step sway
-through: --com-low-cm), the sway stays within --com-max-cm; the feet stay
-on the floor; each foot's contact F-curve matches the contacts computed here
-from the pose bones (lowest foot point under 2.5 cm in this frame and the
-next); the panel's skating is the issue's bar (1.5 x the captured walk's);
-nothing else in the scene changed. Run at 30 fps and at 24 fps (resampled to
+action (1e-5 m) and follows the empty within what the design promises
+(--com-mean-cm / --com-max-cm); the feet stay on the floor; each foot's
+contact F-curve matches the contacts computed here from the pose bones
+(lowest foot point under 2.5 cm in this frame and the next), and so does the
+panel's skating, which meets the gait bars (1.5 x the captured walk's over
+the first walk, the crouch walk's over the whole); nothing else in the
+scene changed. Run at 30 fps and at 24 fps (resampled to
 30 and back).
 """
 
-import math
 import os
 import sys
 
@@ -29,14 +28,11 @@ import demo_scene  # noqa: E402
 
 def extra_args(parser):
     # Bounds of the design, met by the shipped model (docs/results.md).
-    # The demo measures 0.63 / 2.3 cm low-passed and 5.9 cm with the sway,
-    # most of it in its abrupt 0.4 s starts and its crouch.
-    parser.add_argument("--com-low-mean-cm", type=float, default=0.9,
-                        help="mean low-passed COM error (the part the constraint holds)")
-    parser.add_argument("--com-low-cm", type=float, default=3.0,
-                        help="largest low-passed COM error")
-    parser.add_argument("--com-max-cm", type=float, default=7.0,
-                        help="largest COM error with the body's own sway")
+    # The COM constraint holds the path exactly; foot planting keeps the COM
+    # to 0.5 mm, and resampling to 24 fps (then lifting dipped feet) leaves
+    # up to 2 mm. Measured: 0.02 / 0.05 cm at 30 fps, 0.03 / 0.19 cm at 24.
+    parser.add_argument("--com-mean-cm", type=float, default=0.1)
+    parser.add_argument("--com-max-cm", type=float, default=0.3)
     parser.add_argument("--foot-high-cm", type=float, default=12.0,
                         help="largest height of the lowest foot point in any frame")
     parser.add_argument("--foot-low-cm", type=float, default=-1.0,
@@ -46,18 +42,6 @@ def extra_args(parser):
     parser.add_argument("--crouch-skating-cm-s", type=float, default=50.7,
                         help="the gait bar for the whole scene, which ends in a crouching "
                         "walk: 1.5 x the captured crouch walk's")
-
-
-def low_pass(track, fps, sigma_s=1.0 / 3):
-    """Gaussian low-pass of (N, 3) over time (edges held), as the core's
-    path_filter (10 frames at 30 fps, horizontally)."""
-    sigma = sigma_s * fps
-    radius = int(math.ceil(3 * sigma))
-    kernel = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
-    kernel /= kernel.sum()
-    padded = np.concatenate([np.repeat(track[:1], radius, 0), track,
-                             np.repeat(track[-1:], radius, 0)])
-    return np.stack([np.convolve(padded[:, i], kernel, mode="valid") for i in range(3)], 1)
 
 
 def pose_bone_feet(armature, frames):
@@ -171,23 +155,19 @@ def bake_scene(args, fps):
                   % conversion)
     target = action_io.sample_world_location(scene, empty, frames)
     error = np.linalg.norm(com_blender - target, axis=1) * 100
-    low_error = np.linalg.norm(low_pass(com_blender, fps) - low_pass(target, fps), axis=1) * 100
     stats = armature.poise
-    print("fps %d: %d frames baked in %.2f s; COM error mean %.2f cm, max %.2f cm "
-          "(panel: %.2f / %.2f), low-passed mean %.3f cm, max %.3f cm; lowest foot point "
-          "%.1f..%.1f cm; foot skating %.1f cm/s; conversion %.1e m"
-          % (fps, len(frames), stats.bake_seconds, error.mean(), error.max(),
-             stats.com_error_mean_cm, stats.com_error_max_cm, low_error.mean(), low_error.max(),
-             low.min() * 100, low.max() * 100, stats.foot_skate_cm_s, conversion))
+    print("fps %d: %d frames baked in %.2f s; COM error mean %.3f cm, max %.3f cm "
+          "(panel: %.3f / %.3f); lowest foot point %.1f..%.1f cm; foot skating %.1f cm/s; "
+          "conversion %.1e m" % (fps, len(frames), stats.bake_seconds, error.mean(), error.max(),
+                                 stats.com_error_mean_cm, stats.com_error_max_cm,
+                                 low.min() * 100, low.max() * 100, stats.foot_skate_cm_s,
+                                 conversion))
     support.check(abs(error.mean() - stats.com_error_mean_cm) < 0.05,
                   "the panel's COM error disagrees with the measured one")
-    support.check(low_error.mean() < args.com_low_mean_cm and low_error.max() < args.com_low_cm,
-                  "the low-passed COM does not follow the empty: mean %.2f cm, max %.2f cm "
-                  "(bounds %.2f, %.2f)" % (low_error.mean(), low_error.max(),
-                                           args.com_low_mean_cm, args.com_low_cm))
-    support.check(error.max() < args.com_max_cm,
-                  "the COM strays %.2f cm from the empty (bound %.1f)"
-                  % (error.max(), args.com_max_cm))
+    support.check(error.mean() < args.com_mean_cm and error.max() < args.com_max_cm,
+                  "COM does not follow the empty: mean %.3f cm (bound %.2f), max %.3f cm "
+                  "(bound %.2f)" % (error.mean(), args.com_mean_cm, error.max(),
+                                    args.com_max_cm))
     support.check(0 < stats.foot_skate_cm_s < args.crouch_skating_cm_s,
                   "foot skating %.1f cm/s, the bar is %.1f"
                   % (stats.foot_skate_cm_s, args.crouch_skating_cm_s))

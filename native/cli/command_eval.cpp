@@ -117,10 +117,11 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
                       model, name + (planted.foot_planting ? " +foot-plant" : " no foot-plant"),
                       suite, reference, planted))
                scores.push_back(s);
-             GeneratorOptions hard = base;
-             hard.hold_low_frequency_com = false;
-             for (const PathScore& s :
-                  EvaluatePathSuite(model, name + " hard COM", suite, reference, hard))
+             GeneratorOptions low = base;
+             low.hold_low_frequency_com = !base.hold_low_frequency_com;
+             for (const PathScore& s : EvaluatePathSuite(
+                      model, name + (low.hold_low_frequency_com ? " low-frequency COM" : " hard COM"),
+                      suite, reference, low))
                scores.push_back(s);
            }
            if (a->network_facing) {

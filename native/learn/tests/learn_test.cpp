@@ -15,6 +15,7 @@
 #include "poise/center_of_mass.h"
 #include "poise/kinematics.h"
 #include "poise/motion_generator.h"
+#include "poise/path_filter.h"
 #include "poise/training.h"
 #include "rollout_tracks.h"
 #include "torch_kinematics.h"
@@ -58,17 +59,31 @@ TEST(DataSetWindow, HistoryIsThePreviousPosesInThePreviousRootsFrame) {
     EXPECT_NEAR(history[k * p + 7], 1.0, 1e-6);
   }
   EXPECT_NEAR(target[0], 0.1, 1e-6) << "the target root is one step ahead of the frame";
-  // COM at t and the frames ahead, in the frame of t-1, clamped to the clip.
-  const double com_dx = c.com[t].x() - 2.4;
+  // COM at t and the frames ahead, in the frame of t-1, clamped to the clip,
+  // read from the COM path low-passed (10 frames horizontally, 5 up).
+  const auto filtered = SmoothPath(c.com, 10, 5);
+  ASSERT_EQ(c.com_input.size(), c.com.size());
+  for (size_t f = 0; f < c.com.size(); ++f) EXPECT_LT((c.com_input[f] - filtered[f]).norm(), 1e-12);
+  EXPECT_LT(c.com_input[39].x(), c.com[39].x() - 0.01) << "near the clip's end it is filtered";
+  const double com_dx = c.com_input[t].x() - 2.4;
   EXPECT_NEAR(com[0], com_dx, 1e-6);
   ASSERT_GE(layout.com_offsets.size(), 2u);
   EXPECT_EQ(layout.com_offsets[0], 0);
-  EXPECT_NEAR(com[3], com_dx + 0.1 * layout.com_offsets[1], 1e-6) << "0.1 m per frame ahead";
   for (size_t k = 0; k < layout.com_offsets.size(); ++k) {
     const int f = std::min(t + layout.com_offsets[k], 39);
-    EXPECT_NEAR(com[3 * k], c.com[f].x() - 2.4, 1e-6) << "offset " << layout.com_offsets[k];
-    EXPECT_NEAR(com[3 * k + 2], c.com[f].z(), 1e-6);
+    EXPECT_NEAR(com[3 * k], c.com_input[f].x() - 2.4, 1e-6) << "offset " << layout.com_offsets[k];
+    EXPECT_NEAR(com[3 * k + 2], c.com_input[f].z(), 1e-6);
   }
+  // Facing withheld: zeros and the flag 0; the phase as sin, cos.
+  for (int k = layout.facing_index(); k < layout.phase_index(); ++k) EXPECT_EQ(com[k], 0.f) << k;
+  EXPECT_NEAR(com[layout.phase_index()], std::sin(2 * M_PI * c.phase[t]), 1e-6);
+  EXPECT_NEAR(com[layout.phase_index() + 1], std::cos(2 * M_PI * c.phase[t]), 1e-6);
+  EXPECT_NEAR(target[layout.phase_output()], c.phase_rate[t], 1e-6);
+  // Facing given: heading relative to the frame's (both 0 here), flag 1.
+  WriteSample(layout, c, t, true, history.data(), com.data(), target.data());
+  EXPECT_NEAR(com[layout.facing_index()], 0.f, 1e-6) << "sin of a zero relative heading";
+  EXPECT_NEAR(com[layout.facing_index() + 1], 1.f, 1e-6) << "cos of a zero relative heading";
+  EXPECT_EQ(com[layout.phase_index() - 1], 1.f) << "the facing-given flag";
   EXPECT_GT(t + layout.com_offsets.back(), 39) << "the test must cover clamping at the end";
 }
 

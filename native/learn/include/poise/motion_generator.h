@@ -59,13 +59,16 @@ struct GeneratorOptions {
   // is lifted by bending its leg (ApplyComConstraint).
   double com_correction = 1.0;
   // GenerateMotion only, models that read a filtered COM path: the COM
-  // constraint holds the low-frequency part of the path exactly (the part
-  // the network reads) and lets the body's own faster sway through: the
-  // target of frame f is the filtered path plus (the generated COM minus its
-  // filtered self). A keyed path has no step sway; held to it every frame, a
-  // body has its pelvis sway cancelled by the root, and its planted feet
-  // slide with it. Off: the path itself is the target every frame.
-  bool hold_low_frequency_com = true;
+  // constraint holds only the low-frequency part of the path exactly (the
+  // part the network reads) and lets the body's own faster sway through:
+  // the target of frame f is the filtered path plus (the generated COM minus
+  // its filtered self). The idea: held to a keyed path (no step sway) every
+  // frame, a body has its pelvis sway cancelled by the root, and planted feet
+  // slide with it. Measured on the path suite with foot planting it does not
+  // help (skating at 1.2 m/s 10.3 against 8.4 cm/s held exactly, equal or
+  // worse on 13 of 15 paths; docs/results.md), so it is off: the path is
+  // held exactly, as an animator expects.
+  bool hold_low_frequency_com = false;
   // Models with facing inputs, when no facing is given (see FacingMode).
   FacingMode facing = FacingMode::kTravel;
   // GenerateMotion only (a whole path is known): after generation the motion
