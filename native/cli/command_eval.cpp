@@ -120,7 +120,8 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
              GeneratorOptions low = base;
              low.hold_low_frequency_com = !base.hold_low_frequency_com;
              for (const PathScore& s : EvaluatePathSuite(
-                      model, name + (low.hold_low_frequency_com ? " low-frequency COM" : " hard COM"),
+                      model,
+                      name + (low.hold_low_frequency_com ? " low-frequency COM" : " hard COM"),
                       suite, reference, low))
                scores.push_back(s);
            }

@@ -451,19 +451,6 @@ PYBIND11_MODULE(_poise, m) {
         "(N, 15, 4), contacts (N, 2) bool, gait (dict of the gait measures),\n"
         "clamped_com_frames, non_finite_frames).");
   m.def(
-      "gait_measures",
-      [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
-        RigClip clip;
-        clip.skeleton = SkeletonFromArrays(offsets, ends);
-        clip.poses = PosesFromArrays(root, rotations, "root", "rotations");
-        py::dict out = GaitDict(MeasureGait(clip));
-        out["contacts"] = ContactsArray(clip);
-        return out;
-      },
-      py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
-      "The gait measures of a motion at 30 fps on the floor z = 0 (skating over contact\n"
-      "frames, steps per metre, swing clearance, ...) and its contacts (N, 2).");
-  m.def(
       "lift_feet_onto_floor",
       [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
         const RigSkeleton skeleton = SkeletonFromArrays(offsets, ends);
@@ -478,9 +465,8 @@ PYBIND11_MODULE(_poise, m) {
   m.def(
       "facing_headings",
       [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
-        RigClip clip;
-        clip.skeleton = SkeletonFromArrays(offsets, ends);
-        clip.poses = PosesFromArrays(root, rotations, "root", "rotations");
+        const RigClip clip{SkeletonFromArrays(offsets, ends),
+                           PosesFromArrays(root, rotations, "root", "rotations")};
         const std::vector<double> h = FacingHeadings(clip);
         py::array_t<double> out(static_cast<py::ssize_t>(h.size()));
         std::copy(h.begin(), h.end(), out.mutable_data());

@@ -192,7 +192,8 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
 
 // The paper's setting 1 (teacher forcing): frame f is predicted from the
 // true poses before it, `truth[0 .. f)` (the first pose alone at f = 0; the
-// last true pose repeated once a COM path outlives `truth`). `truth` is on the
+// last true pose repeated once a COM path outlives `truth`), with the
+// capture's gait phase and facing (models that read them). `truth` is on the
 // model's skeleton. No smoothing: each frame is its own prediction.
 std::vector<RigPose> GenerateTeacherForced(std::shared_ptr<const Model> model,
                                            const std::vector<Eigen::Vector3d>& com_path,
