@@ -33,7 +33,8 @@ void AddTrainCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_flag("!--no-kinematic-loss", o->kinematic_loss,
                 "ablation: train the poise preset without its position and COM losses");
   app->add_option("--skate-loss-weight", o->skate_loss_weight,
-                  "experimental: weight of a foot skating loss (poise preset; default 0, off)")
+                  "weight of a foot skating loss (poise preset; default 0, off; the shipped model "
+                  "uses 0.1)")
       ->check(CLI::Range(0.0, 100.0));
   app->add_flag("!--no-rollout", o->rollout,
                 "ablation: train the poise preset on captured histories only");

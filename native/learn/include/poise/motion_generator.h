@@ -81,8 +81,9 @@ struct GeneratorOptions {
   // contact with the floor are held still (foot_planting.h
   // PlantFootContacts, using the model's contact outputs where it has them),
   // the COM path kept. On by default since the model steps (gait phase):
-  // on the path suite it takes skating at 1.2 m/s from 24 to 10 cm/s and
-  // brings the first step within 0.4 s (docs/results.md). On a model that
+  // on the keyed 1.2 m/s walk it takes skating from 13.4 to 8.4 cm/s, on the
+  // held-out clips from standing from 42.8 to 33.2, at a cost of joint angle
+  // (16.5 -> 17.6 deg autoregressive; docs/results.md). On a model that
   // glides it cannot help (measured on the model before: 49 -> 42 cm/s at
   // twice the jerk), so it was off then.
   bool foot_planting = true;

@@ -27,12 +27,11 @@ struct TrainingOptions {
   // and COM and rollout training (poise preset), and the synthetic crouch
   // variants in the data set.
   bool kinematic_loss = true;
-  // Experimental, off (0): weight of a foot skating loss among the kinematic
-  // losses: the horizontal motion of each foot's ankle and toe tip from the
-  // last history frame to the prediction, where the capture has that foot
-  // planted. Measured (docs/results.md): at 1 it cut foot skating by a third
-  // and cost 11.6 deg of joint angle; 0.1 is better on held-out pose (14.2
-  // against 15.1 deg) but mixed by category and not yet fully evaluated.
+  // Weight of a foot skating loss among the kinematic losses (0: off): the
+  // horizontal motion of each foot's ankle and toe tip from the last history
+  // frame to the prediction, where the capture has that foot planted. The
+  // shipped model is trained with 0.1 (docs/results.md section 4); at 1 it
+  // cut skating by a third and cost 11.6 deg of joint angle (section 2).
   double skate_loss_weight = 0;
   bool rollout = true;
   bool crouch_variants = true;
