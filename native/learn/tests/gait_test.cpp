@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "gait_phase.h"
+#include "model_impl.h"
 #include "poise/center_of_mass.h"
 #include "poise/gait_evaluation.h"
 #include "poise/gait_metrics.h"
@@ -119,6 +120,54 @@ TEST(ShippedModel, WalksASmoothKeyedPathFromStandingWithPlantedSteps) {
   EXPECT_GE(g.swing_clearance_cm, 5) << "feet must lift off the floor";
   EXPECT_LE(g.first_step_s, 0.5) << "the first step comes within half a second";
   EXPECT_GE(g.lowest_foot_cm, -1);
+}
+
+TEST(ShippedModel, ReadsTheFilteredComTheFacingAndThePhase) {
+  const auto model = Model::Load(POISE_SHIPPED_MODEL);
+  const FeatureLayout& layout = model->impl().layout;
+  EXPECT_TRUE(layout.phase);
+  EXPECT_TRUE(layout.facing);
+  EXPECT_EQ(layout.com_sigma_xy, 10);
+  EXPECT_EQ(layout.com_sigma_z, 5);
+  EXPECT_EQ(layout.com_size(), 3 * 16 + 2 * 16 + 1 + 2);
+}
+
+TEST(ModelFile, ModelsWrittenBeforeTheControlInputsStillLoadAndRun) {
+  // The paper baseline was written before facing and phase existed: its
+  // header has no "control" block.
+  const auto model = Model::Load(POISE_PAPER_MODEL);
+  const FeatureLayout& layout = model->impl().layout;
+  EXPECT_FALSE(layout.phase);
+  EXPECT_FALSE(layout.facing);
+  EXPECT_EQ(layout.com_sigma_xy, 0);
+  EXPECT_EQ(layout.com_size(), 3);
+  std::vector<Eigen::Vector3d> path;
+  for (int f = 0; f < 60; ++f) path.emplace_back(0, -0.04 * f, 1.0);
+  // A facing given to a model that cannot read it is ignored, not an error.
+  const auto poses = GenerateMotion(model, path, std::vector<double>(60, 0.5), {});
+  ASSERT_EQ(poses.size(), 60u);
+  for (const RigPose& p : poses) EXPECT_TRUE(p.root_position.allFinite());
+}
+
+TEST(MakeControlPath, RefusesAFacingOfTheWrongLengthOrNotFinite) {
+  const auto model = Model::Load(POISE_SHIPPED_MODEL);
+  const std::vector<Eigen::Vector3d> path(10, Eigen::Vector3d(0, 0, 1));
+  EXPECT_THROW(MakeControlPath(*model, path, std::vector<double>(9, 0.0)), std::invalid_argument);
+  std::vector<double> bad(10, 0.0);
+  bad[4] = NAN;
+  try {
+    MakeControlPath(*model, path, bad);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("heading sample 4"), std::string::npos) << e.what();
+  }
+  // A jump faster than 8 m/s is clamped and counted; the input is filtered.
+  std::vector<Eigen::Vector3d> jump = path;
+  for (int f = 5; f < 10; ++f) jump[f].x() = 5;
+  const ControlPath c = MakeControlPath(*model, jump);
+  EXPECT_GE(c.clamped_frames, 1);
+  EXPECT_LT(c.com[5].x(), 0.3);
+  EXPECT_EQ(c.com_input.size(), c.com.size());
 }
 
 }  // namespace
