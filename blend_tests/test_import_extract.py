@@ -139,16 +139,15 @@ def main():
                   "re-extracting duplicated the location curves")
     support.check(np.abs(key_values() - com).max() < 1e-5, "re-extracted COM keys differ")
 
-    if os.path.exists(args.model):
-        before = action
-        support.check(bpy.ops.poise.bake(model_path=args.model, start_pose='CURRENT')
-                      == {'FINISHED'}, "re-bake of the extracted COM failed")
-        support.check(armature.animation_data.action != before and before.use_fake_user,
-                      "re-bake must keep the imported action")
-        print("re-baked the extracted COM: mean error %.2f cm"
-              % armature.poise.com_error_mean_cm)
-    else:
-        print("SKIP (part): re-bake, model %s is missing" % args.model)
+    # The re-bake needs the model: without it the whole test is a skip CTest
+    # sees ("SKIP: "), never a pass with a part untested.
+    support.require_model(args)
+    before = action
+    support.check(bpy.ops.poise.bake(model_path=args.model, start_pose='CURRENT')
+                  == {'FINISHED'}, "re-bake of the extracted COM failed")
+    support.check(armature.animation_data.action != before and before.use_fake_user,
+                  "re-bake must keep the imported action")
+    print("re-baked the extracted COM: mean error %.2f cm" % armature.poise.com_error_mean_cm)
     print("OK: import BVH and extract COM")
 
 

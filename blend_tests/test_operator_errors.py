@@ -86,6 +86,15 @@ def test_bake_errors(args):
     support.check(armature is not None and armature.poise.com_empty == empty,
                   "add_com_rig must link the armature and its empty")
 
+    # A second rig at the same cursor stands beside the first, not on it.
+    ops.add_com_rig()
+    second = bpy.context.active_object.poise.armature
+    gap = (second.matrix_world.translation - armature.matrix_world.translation).length
+    support.check(gap > 0.5, "the second rig is %.2f m from the first" % gap)
+    second_empty = second.poise.com_empty
+    for obj in [second_empty] + list(second_empty.children) + [second]:
+        bpy.data.objects.remove(obj)
+
     bpy.context.view_layer.objects.active = empty
     failing(lambda: ops.bake(), "not animated")
     key_empty(empty, [1, 10])
@@ -105,6 +114,28 @@ def test_bake_errors(args):
     failing(lambda: ops.bake(start_pose='CURRENT', model_path=args.model)
             if os.path.exists(args.model) else ops.bake(model_path="/nonexistent.pmdl"),
             "action" if os.path.exists(args.model) else "missing")
+
+    # An absurd key, or a jump no body makes, names the scene frame and value.
+    if os.path.exists(args.model):
+        empty.location = (1e9, 0.0, 0.9)
+        empty.keyframe_insert("location", frame=7)
+        scene.frame_set(scene.frame_current)  # evaluate the keys
+        failing(lambda: ops.bake(model_path=args.model), "key of 1e+09 at frame 7")
+        fc = [c for c in empty.animation_data.action.fcurves
+              if c.data_path == "location" and c.array_index == 0][0]
+        fc.keyframe_points.remove(fc.keyframe_points[1])
+        empty.location = (0.0, 0.0, 0.9)
+        empty.keyframe_insert("location", frame=7)
+        empty.location = (500.0, 0.0, 0.9)
+        empty.keyframe_insert("location", frame=8)
+        scene.frame_set(scene.frame_current)
+        failing(lambda: ops.bake(model_path=args.model), " and 8 (")
+        for c in empty.animation_data.action.fcurves:
+            for point in [p for p in c.keyframe_points if p.co[0] in (7.0, 8.0)][::-1]:
+                c.keyframe_points.remove(point)
+        scene.frame_set(scene.frame_current)
+    else:
+        print("  (the absurd-key cases need the model: %s is missing)" % args.model)
 
     # An armature without its COM empty.
     armature.poise.com_empty = None

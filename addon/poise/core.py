@@ -153,6 +153,12 @@ def add_com_rig(context, model_path="", name="PoiseRig", report=print_report):
         standing_root = offsets[0]
         standing_rot = np.tile([1.0, 0.0, 0.0, 0.0], (len(JOINTS), 1))
     cursor = np.array(context.scene.cursor.location, dtype=float)
+    # A rig already standing at the cursor: put the new one beside it (1 m
+    # along X), not on top of it.
+    taken = [np.array(o.matrix_world.translation) for o in context.scene.objects
+             if o.type == 'ARMATURE' and o.poise.role == 'RIG']
+    while any(np.linalg.norm(cursor[:2] - t[:2]) < 0.5 for t in taken):
+        cursor[0] += 1.0
     # The COM of the pose the bake starts from, standing on the floor under
     # the rig's rest root.
     root = np.array([offsets[0][0], offsets[0][1], standing_root[2]])
@@ -228,7 +234,10 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     count30 = rig_math.frame_count_at(fps, count, RIG_FPS)
     frames30 = start + np.arange(count30) * fps / RIG_FPS
     matrix = _matrix(armature)
-    com30 = _to_local(matrix, action_io.sample_world_location(scene, empty, frames30))
+    check_com_keys(empty)
+    com_world = action_io.sample_world_location(scene, empty, frames30)
+    check_com_path(empty, frames30, com_world)
+    com30 = _to_local(matrix, com_world)
     # The facing: the empty's keyed rotation about Z, in armature space; not
     # keyed, the body faces its direction of travel.
     headings = None
@@ -330,6 +339,56 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
         "clamped_com_frames": result["clamped_com_frames"],
         "non_finite_frames": result["non_finite_frames"],
     }
+
+
+# A COM key or sample farther than this from the origin, or a jump faster
+# than this, is a typo, not a path (the model follows up to 8 m/s).
+ABSURD_DISTANCE = 10000.0  # m
+ABSURD_SPEED = 100.0  # m/s
+
+
+def check_com_keys(empty):
+    """Raises PoiseError naming the frame and value of a location key of the
+    COM empty that is not finite or absurdly far away."""
+    anim = empty.animation_data
+    if anim is None or anim.action is None:
+        return
+    axes = "XYZ"
+    for fc in anim.action.fcurves:
+        if fc.data_path not in ("location", "delta_location") or fc.mute:
+            continue
+        count = len(fc.keyframe_points)
+        co = np.empty(2 * count)
+        fc.keyframe_points.foreach_get("co", co)
+        for frame, value in zip(co[0::2], co[1::2]):
+            if not math.isfinite(value) or abs(value) > ABSURD_DISTANCE:
+                raise PoiseError("COM empty '%s' has a %s %s key of %g at frame %g: fix or "
+                                 "delete that key (Poise follows paths on a floor within %g km "
+                                 "of the origin)" % (empty.name, axes[fc.array_index],
+                                                     fc.data_path.replace("_", " "), value,
+                                                     frame, ABSURD_DISTANCE / 1000))
+
+
+def check_com_path(empty, frames, com):
+    """Raises PoiseError naming the scene frame where the sampled COM path is
+    not finite, or jumps faster than ABSURD_SPEED (frames: fractional scene
+    frames at 30 fps)."""
+    com = np.asarray(com, dtype=float)
+    bad = ~np.isfinite(com).all(axis=1)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise PoiseError("COM empty '%s' is not at a finite position at frame %d (%s): check "
+                         "its keys, constraints and drivers there"
+                         % (empty.name, int(round(frames[k])), tuple(com[k])))
+    if len(com) < 2:
+        return
+    speed = np.linalg.norm(np.diff(com, axis=0), axis=1) * RIG_FPS
+    if speed.max() > ABSURD_SPEED:
+        k = int(np.argmax(speed > ABSURD_SPEED))
+        raise PoiseError("COM empty '%s' jumps %.1f m between frames %d and %d (%.0f m/s): "
+                         "check its keys there (Poise follows paths up to 8 m/s)"
+                         % (empty.name, speed[k] / RIG_FPS, int(math.floor(frames[k] + 1e-6)),
+                            int(math.ceil(frames[k + 1] - 1e-6)), speed[k]))
 
 
 def _finite(value):
