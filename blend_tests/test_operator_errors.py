@@ -59,10 +59,15 @@ def test_native_mismatch(args):
             except native.NativeModuleError as e:
                 support.check("cmake --build" in str(e) and "POISE_PYTHON" in str(e),
                               "no rebuild command in %r" % str(e))
+            # The failure is remembered (the panel does not retry on every
+            # redraw) until Retry Loading.
             native.BUILD_RECORD = os.path.join(tmp, "missing.json")
+            failing(lambda: bpy.ops.poise.add_com_rig(), "Python 3.10")
+            support.expect_operator_error(lambda: bpy.ops.poise.retry_native(), "not built")
             failing(lambda: bpy.ops.poise.add_com_rig(), "not built")
         finally:
             native._module, native.BUILD_RECORD = saved
+            native.retry()
     del message
     problems = native.check_build_record(
         {"python": "3.11", "ext_suffix": ".so", "platform": "win32"}, python="3.11",

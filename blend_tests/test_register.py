@@ -1,13 +1,14 @@
 """Register, unregister and register again: nothing leaks, nothing is left behind."""
 
+import os
 import sys
 
 import bpy
 
-sys.path.insert(0, __import__("os").path.dirname(__file__))
+sys.path.insert(0, os.path.dirname(__file__))
 import poise_test_support as support  # noqa: E402
 
-OPERATORS = ("add_com_rig", "bake", "extract_com", "import_bvh")
+OPERATORS = ("add_com_rig", "bake", "extract_com", "import_bvh", "retry_native")
 
 
 def registered():
@@ -17,6 +18,98 @@ def registered():
         "object_props": hasattr(bpy.types.Object, "poise"),
         "scene_props": hasattr(bpy.types.Scene, "poise"),
     }
+
+
+class RecordingLayout:
+    """A stand-in for bpy.types.UILayout that records what a panel draws:
+    labels, properties and operator buttons, each with the text shown and
+    how many share its row."""
+
+    def __init__(self, items, in_row=1):
+        self.items, self.in_row = items, in_row
+        self.alert = False
+
+    def _nested(self, in_row=1):
+        return RecordingLayout(self.items, in_row)
+
+    def box(self):
+        return self._nested()
+
+    def column(self, align=False):
+        return self._nested()
+
+    def row(self, align=False):
+        return self._nested(in_row=2)
+
+    def label(self, text="", icon='NONE'):
+        self.items.append(("label", text, self.in_row))
+
+    def prop(self, data, name, text=None, **kwargs):
+        prop = data.bl_rna.properties[name]
+        self.items.append(("prop_" + prop.type, prop.name if text is None else text,
+                           self.in_row))
+
+    def operator(self, idname, text=None, icon='NONE'):
+        if text is None:
+            module, name = idname.split(".")
+            text = getattr(bpy.types, "%s_OT_%s" % (module.upper(), name)).bl_label
+
+        class Settings:  # accepts any operator property
+            pass
+        self.items.append(("operator", text, self.in_row))
+        return Settings()
+
+
+def draw_panel(context):
+    from poise import panels
+    items = []
+
+    class Self:
+        layout = RecordingLayout(items)
+    panels.POISE_PT_main.draw(Self(), context)
+    return items
+
+
+def check_panel_draws(args):
+    """The panel draws in both states (the module missing: how to build it and
+    a retry button; a bake: its report), and nothing it shows is cut at the
+    sidebar's default width."""
+    from poise import native, panels
+    saved = (native._module, native.BUILD_RECORD)
+    native._module, native.BUILD_RECORD = None, "/nonexistent/_poise_build.json"
+    native.retry()
+    try:
+        items = draw_panel(bpy.context)
+    finally:
+        native._module, native.BUILD_RECORD = saved
+        native.retry()
+    texts = [t for _, t, _ in items]
+    support.check("Native module unavailable" in texts, "no 'unavailable' notice: %r" % texts)
+    support.check("Retry Loading" in texts, "no retry button without the module: %r" % texts)
+    if support.require_native(args) is not None and os.path.exists(args.model):
+        sys.path.insert(0, os.path.join(support.REPO, "scripts"))
+        import demo_scene
+        armature, empty = demo_scene.build(bpy.context, model_path=args.model)
+        bpy.context.view_layer.objects.active = empty
+        support.check(bpy.ops.poise.bake(model_path=args.model) == {'FINISHED'}, "bake failed")
+        items = draw_panel(bpy.context)
+        texts = [t for _, t, _ in items]
+        support.check(any(t.startswith("Skate") for t in texts) and
+                      any(t.startswith("Steps/m") for t in texts),
+                      "the panel shows no gait report after a bake: %r" % texts)
+    # What fits: a label or a checkbox the whole width, a property's label
+    # about a third of it beside its field, a button half of it in a row of two.
+    for kind, text, in_row in items:
+        room = panels.LABEL_CHARS // in_row
+        if kind.startswith("prop_") and kind not in ("prop_BOOLEAN",):
+            room = 8
+        elif kind == "prop_BOOLEAN":
+            room = panels.LABEL_CHARS - 3
+        if kind == "label" and " " not in text:
+            continue  # one token (a path in the error message) cannot be wrapped
+        support.check(len(text) <= room, "the panel's %s %r is cut at the default width "
+                      "(%d characters, %d fit)" % (kind, text, len(text), room))
+    print("  the panel draws %d items, none cut" % len(items))
 
 
 def main():
@@ -42,8 +135,7 @@ def main():
     support.check(all(state["operators"]) and state["panel"], "after re-register: %r" % state)
     support.check(len(bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize())
                   == menu_draw_funcs, "the import menu entry is registered twice")
-    # The panel draws (without the native module it shows how to build it).
-    bpy.ops.poise.add_com_rig.poll()
+    check_panel_draws(args)
 
     # The rig tables of the Python side match the core's.
     from poise import rig_math

@@ -59,11 +59,34 @@ def check_build_record(record, python=None, suffixes=None, platform=None):
     return problems
 
 
+# The last load's failure: remembered so that drawing the panel does not
+# retry the import on every redraw; retry() forgets it.
+_failure = None
+
+
+def retry():
+    """Forgets a remembered failure, so that the next load() tries again."""
+    global _failure
+    _failure = None
+
+
 def load():
-    """Returns the `_poise` module or raises NativeModuleError saying what to do."""
-    global _module
+    """Returns the `_poise` module or raises NativeModuleError saying what to do.
+    A failure is remembered (and raised again) until retry()."""
+    global _module, _failure
     if _module is not None:
         return _module
+    if _failure is not None:
+        raise NativeModuleError(_failure)
+    try:
+        _module = _load()
+    except NativeModuleError as e:
+        _failure = str(e)
+        raise
+    return _module
+
+
+def _load():
     if not os.path.exists(BUILD_RECORD):
         raise NativeModuleError(
             "The Poise native module is not built (no %s). Build it with: %s"
@@ -88,7 +111,6 @@ def load():
     except ImportError as e:
         raise NativeModuleError("Cannot import %s: %s. Rebuild with: %s"
                                 % (module_file, e, rebuild_command())) from e
-    _module = module
     return module
 
 

@@ -128,11 +128,25 @@ class POISE_OT_import_bvh(bpy.types.Operator, ImportHelper):
                     update_scene_range=self.update_scene_range)
 
 
+class POISE_OT_retry_native(bpy.types.Operator):
+    """Try loading the Poise native module again (after rebuilding or reinstalling it)"""
+    bl_idname = "poise.retry_native"
+    bl_label = "Retry Loading"
+
+    def execute(self, context):
+        from . import native
+        native.retry()
+        ok, message = native.status()
+        self.report({'INFO'} if ok else {'ERROR'}, message)
+        return {'FINISHED'} if ok else {'CANCELLED'}
+
+
 def _menu_import(self, _context):
     self.layout.operator(POISE_OT_import_bvh.bl_idname, text="Motion Capture via Poise (.bvh)")
 
 
-_CLASSES = (POISE_OT_add_com_rig, POISE_OT_bake, POISE_OT_extract_com, POISE_OT_import_bvh)
+_CLASSES = (POISE_OT_add_com_rig, POISE_OT_bake, POISE_OT_extract_com, POISE_OT_import_bvh,
+            POISE_OT_retry_native)
 
 
 def register():

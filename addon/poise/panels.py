@@ -4,6 +4,10 @@ import bpy
 
 from . import core, native
 
+# What a label holds at the sidebar's default width and UI scale without
+# being cut (measured in a Blender 3.4 window: 27 characters cut).
+LABEL_CHARS = 26
+
 
 class POISE_PT_main(bpy.types.Panel):
     bl_label = "Poise"
@@ -19,8 +23,9 @@ class POISE_PT_main(bpy.types.Panel):
             box = layout.box()
             box.alert = True
             box.label(text="Native module unavailable", icon='ERROR')
-            for line in _wrap(message, 48):
+            for line in _wrap(message, LABEL_CHARS):
                 box.label(text=line)
+            box.operator("poise.retry_native", icon='FILE_REFRESH')
         settings = context.scene.poise
         layout.operator("poise.add_com_rig", icon='ARMATURE_DATA')
 
@@ -30,9 +35,9 @@ class POISE_PT_main(bpy.types.Panel):
         col.label(text="COM empty: %s" % (empty.name if empty else "-"))
 
         box = layout.box()
-        box.prop(settings, "model_path")
-        box.prop(settings, "start_pose")
-        box.prop(settings, "foot_locking")
+        box.prop(settings, "model_path", text="Model")
+        box.prop(settings, "start_pose", text="Start")
+        box.prop(settings, "foot_locking", text="Foot lock (test)")
         box.prop(settings, "use_scene_range")
         if not settings.use_scene_range:
             row = box.row(align=True)
@@ -49,21 +54,20 @@ class POISE_PT_main(bpy.types.Panel):
         if armature is not None and armature.poise.has_bake:
             stats = armature.poise
             col = layout.column(align=True)
-            col.label(text="Last bake: %s" % stats.bake_action)
+            col.label(text="Last bake:")
+            col.label(text=stats.bake_action, icon='ACTION')
             col.label(text="%d frames in %.2f s" % (stats.bake_frames, stats.bake_seconds))
-            col.label(text="COM error: mean %.1f cm, max %.1f cm"
+            col.label(text="COM off by %.1f cm, max %.1f"
                       % (stats.com_error_mean_cm, stats.com_error_max_cm))
             for line in stats.quality_lines.splitlines():
                 col.label(text=line)
-            facing = "keyed rotation" if stats.facing_keyed else "direction of travel"
-            col.label(text="Facing: %s" % facing)
+            col.label(text="Facing: %s" % ("keyed" if stats.facing_keyed else "travel"))
             if stats.clamped_com_frames:
-                col.label(text="%d COM frames clamped" % stats.clamped_com_frames,
-                          icon='ERROR')
+                col.label(text="%d frames clamped" % stats.clamped_com_frames, icon='ERROR')
 
-        row = layout.row(align=True)
-        row.operator("poise.extract_com", icon='EMPTY_AXIS')
-        row.operator("poise.import_bvh", text="Import BVH", icon='IMPORT')
+        col = layout.column(align=True)
+        col.operator("poise.extract_com", icon='EMPTY_AXIS')
+        col.operator("poise.import_bvh", text="Import BVH", icon='IMPORT')
 
 
 def _wrap(text, width):

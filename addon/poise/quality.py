@@ -46,19 +46,19 @@ def gait_report(gait, com30, reference):
     walk = ((reference or {}).get("skating_cm_s") or {}).get("walk")
     speed = moving_speed(com30)
     lines = []
-    skate = "Skating %s cm/s" % _number(gait["skating_cm_s"], "%.0f")
+    skate = "Skate %s cm/s" % _number(gait["skating_cm_s"], "%.0f")
     if walk is not None:
-        skate += " (capture %.0f)" % walk
+        skate += " (mocap %.0f)" % walk
     lines.append(skate)
     if speed > 0:
-        per_metre = _number(gait["steps_per_m"], "%.1f")
-        steps = "Steps %d, %s per m" % (gait["contact_onsets"], per_metre)
+        steps = "Steps/m %s" % _number(gait["steps_per_m"], "%.1f")
         ref = steps_reference(reference, speed)
         if ref is not None:
-            steps += " (capture %.1f)" % ref
+            steps += " (mocap %.1f)" % ref
         lines.append(steps)
-        lines.append("Swing clearance %s cm" % _number(gait["swing_clearance_cm"], "%.0f"))
+        lift = _number(gait["swing_clearance_cm"], "%.0f")
+        lines.append("%d steps, lift %s cm" % (gait["contact_onsets"], lift))
     else:
-        lines.append("Standing: foot motion %.1f cm/s" % gait["foot_motion_cm_s"])
+        lines.append("Feet move %.1f cm/s" % gait["foot_motion_cm_s"])
     lines.append("Lowest foot %.1f cm" % gait["lowest_foot_cm"])
     return lines
