@@ -206,6 +206,14 @@ def bake_scene(args, fps):
     bpy.ops.poise.bake(model_path=args.model)
     support.check(armature.animation_data.action != action and action.name in bpy.data.actions,
                   "a second bake must keep the first bake's action")
+    support.check(action.use_fake_user, "the previous bake must be kept (fake user)")
+    # A third keeps the second, lets the first go (no fake user, no user:
+    # Blender frees it on save and reload) and never drops the user's own.
+    bpy.ops.poise.bake(model_path=args.model)
+    support.check(not action.use_fake_user and action.users == 0,
+                  "bakes pile up: the first bake's action still has %d user(s), fake user %s"
+                  % (action.users, action.use_fake_user))
+    support.check(old.use_fake_user, "the user's own action lost its fake user")
 
 
 def main():

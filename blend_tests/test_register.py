@@ -148,7 +148,12 @@ def main():
     info = module.BUILD_INFO
     support.check(info["python"] == "%d.%d" % sys.version_info[:2],
                   "module built for Python %s" % info["python"])
+    from poise import core
+    if os.path.exists(args.model):
+        core.load_model(args.model)
+        support.check(core._model_cache, "load_model did not cache the model")
     poise.unregister()
+    support.check(not core._model_cache, "unregister keeps a loaded model")
     print("OK: register/unregister/register")
 
 

@@ -25,7 +25,7 @@ if "bpy" in locals():
 
 import bpy  # noqa: E402,F401
 
-from . import operators, panels, properties  # noqa: E402
+from . import core, operators, panels, properties  # noqa: E402
 
 _MODULES = (properties, operators, panels)
 
@@ -38,3 +38,5 @@ def register():
 def unregister():
     for module in reversed(_MODULES):
         module.unregister()
+    # Disabled, the add-on holds no model (tens of MB of LibTorch tensors).
+    core.forget_models()

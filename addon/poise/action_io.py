@@ -50,14 +50,23 @@ def build_rig_action(name, frames, location, basis):
     return action
 
 
-def assign_action(obj, action):
+def assign_action(obj, action, bake_prefix=None):
     """Makes `action` the active one; the previous action gets a fake user so
-    that it is kept (saved with the file) rather than garbage-collected."""
+    that it is kept (saved with the file) rather than garbage-collected. With
+    `bake_prefix`, older bakes (actions named so, other than the previous
+    one) lose their fake user, so that bakes do not pile up: Blender frees
+    them when the file is saved and reopened, as it does any unused action.
+    Actions of other names (the user's own) are never touched."""
     anim = obj.animation_data or obj.animation_data_create()
     previous = anim.action
     if previous is not None and previous != action:
         previous.use_fake_user = True
     anim.action = action
+    if bake_prefix:
+        for other in bpy.data.actions:
+            if (other not in (action, previous) and other.name.startswith(bake_prefix)
+                    and other.use_fake_user):
+                other.use_fake_user = False
     return previous
 
 

@@ -20,6 +20,8 @@ from .rig_math import JOINTS, RIG_FPS
 
 MODEL_NAME = "poise_default.pmdl"
 REFERENCE_NAME = "gait_reference.json"
+# A bake's action is named after the armature plus this.
+BAKE_SUFFIX = ".poise_bake"
 # The armature's animated properties that hold each foot's contact (0/1).
 CONTACT_PROPERTIES = ("poise_contact_left", "poise_contact_right")
 # Fewest scene frames a bake accepts.
@@ -60,6 +62,11 @@ def _native():
 
 
 _model_cache = {}
+
+
+def forget_models():
+    """Drops the cached models (on unregister)."""
+    _model_cache.clear()
 
 
 def load_model(path=""):
@@ -271,7 +278,7 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
         root, rotations = module.lift_feet_onto_floor(model.rest_offsets, model.end_offsets,
                                                       root, rotations)
     location, basis = rest.to_pose_bones(root, rotations)
-    action = action_io.build_rig_action(armature.name + ".poise_bake", frames, location, basis)
+    action = action_io.build_rig_action(armature.name + BAKE_SUFFIX, frames, location, basis)
     try:
         # Each foot's contact (gait_metrics.h), one F-curve per foot on the
         # armature's own properties, at the scene frames (the nearest 30 fps
@@ -300,7 +307,8 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     for prop in CONTACT_PROPERTIES:
         if prop not in armature.keys():
             armature[prop] = 0.0
-    previous = action_io.assign_action(armature, action)
+    previous = action_io.assign_action(armature, action,
+                                       bake_prefix=armature.name + BAKE_SUFFIX)
     seconds = time.perf_counter() - t0
     stats = armature.poise
     stats.has_bake = True
