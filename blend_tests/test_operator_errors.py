@@ -142,6 +142,16 @@ def test_bake_errors(args):
     else:
         print("  (the absurd-key cases need the model: %s is missing)" % args.model)
 
+    # Units the generator would misread: a scaled armature, a scene unit scale.
+    armature.scale = (0.5, 0.5, 0.5)
+    bpy.context.view_layer.update()
+    failing(lambda: ops.bake(), "scaled by 0.5")
+    armature.scale = (1.0, 1.0, 1.0)
+    bpy.context.view_layer.update()
+    scene.unit_settings.scale_length = 0.01
+    failing(lambda: ops.bake(), "Unit Scale to 1")
+    scene.unit_settings.scale_length = 1.0
+
     # An armature without its COM empty.
     armature.poise.com_empty = None
     bpy.context.view_layer.objects.active = armature

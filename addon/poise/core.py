@@ -216,6 +216,7 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     else:
         empty = armature.poise.com_empty
     rest = rig_armature.RestFrame(armature)
+    check_units(scene, armature)
     if empty is None:
         raise PoiseError("Armature '%s' has no COM empty: use Add COM rig, or Extract COM "
                          "to make one from its action" % armature.name)
@@ -353,6 +354,20 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
 # than this, is a typo, not a path (the model follows up to 8 m/s).
 ABSURD_DISTANCE = 10000.0  # m
 ABSURD_SPEED = 100.0  # m/s
+
+
+def check_units(scene, armature):
+    """Raises PoiseError when the generator's metres would be misread: a
+    scaled armature, or a scene unit scale other than 1."""
+    scale = np.linalg.norm(np.array(armature.matrix_world)[:3, :3], axis=0)
+    if np.abs(scale - 1.0).max() > 1e-3:
+        raise PoiseError("Armature '%s' is scaled by %s: Poise animates a rig in metres; apply "
+                         "its scale (Ctrl+A > Scale) or reset it to 1"
+                         % (armature.name, ", ".join("%.3g" % v for v in scale)))
+    unit = scene.unit_settings.scale_length
+    if abs(unit - 1.0) > 1e-6:
+        raise PoiseError("Scene unit scale is %g: Poise works in metres; set Scene Properties > "
+                         "Units > Unit Scale to 1" % unit)
 
 
 def check_com_keys(empty):
