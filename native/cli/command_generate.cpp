@@ -3,6 +3,7 @@
 #include "com_csv.h"
 #include "commands.h"
 #include "default_model.h"
+#include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "poise/gait_metrics.h"
 #include "poise/motion_generator.h"
@@ -28,7 +29,9 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::ExistingFile);
   app->add_option("-o,--output", a->output, "rig BVH to write")->required();
   app->add_option("--model", a->model, "model file (default: the shipped model)");
-  app->add_option("--seed", a->seed, "BVH whose first H frames are the starting history")
+  app->add_option("--seed", a->seed,
+                  "BVH whose first H frames are the starting history: they lead into the COM "
+                  "path, whose frame 0 comes right after them")
       ->check(CLI::ExistingFile);
   app->add_option("--teacher", a->teacher,
                   "ground-truth BVH fed as history every frame (paper's setting 1)")
@@ -71,6 +74,21 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
              const RigClip seed_clip = on_model_body(a->seed);
              const int h = std::min(model->history(), seed_clip.frame_count());
              seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
+             // The seed leads into the path: its last frame is the one just
+             // before the path's first. A seed that ends elsewhere would make
+             // the body jump there in one frame.
+             const double gap = (CenterOfMass(model->skeleton(), seed.back()) - com.front()).norm();
+             const double reach = GeneratorOptions().max_com_speed / RigClip::kFps + 0.05;
+             if (gap > reach) {
+               throw std::runtime_error(
+                   a->seed + ": the seed's frame " + std::to_string(h - 1) + " has its COM " +
+                   std::to_string(gap) + " m from the COM path's first sample (at most " +
+                   std::to_string(reach) +
+                   " m: one frame's travel); pass a seed that ends where "
+                   "the path starts (its first " +
+                   std::to_string(model->history()) +
+                   " frames lead into frame 0 of the path), or generate without --seed");
+             }
            }
            out.poses = GenerateMotion(model, com, csv.headings, seed, options, {}, &stats);
          }

@@ -65,6 +65,12 @@ body_z=$(sed -n 2p "$scratch/body.csv" | cut -d, -f4)
 awk -v a="$own_z" -v b="$body_z" 'BEGIN { d = a - b; exit !(d > 0.005 || d < -0.005) }' ||
   { echo "FAIL: --model-body left the COM height at $own_z ($body_z)"; failures=$((failures + 1)); }
 expect 0 "generate from it" -- "$poise" generate --com "$scratch/body.csv" -o "$scratch/body.bvh"
+# A seed must lead into the path: the clip's own first frames as the seed of a path that starts
+# at its frame 0 would make the body jump back; a path that starts where the seed ends is fine.
+expect 1 "a seed that ends away from the path" -- "$poise" generate --com "$scratch/body.csv" --seed "$fixtures/mocap/69_01_1_60f.bvh" -o "$scratch/s.bvh"
+grep -q "69_01_1_60f.bvh: the seed's frame 59" "$scratch/err" || { echo "FAIL: the reason does not name the seed and its frame"; cat "$scratch/err"; failures=$((failures + 1)); }
+awk -F, 'NR == 1 { print; next } $1 >= 59 { $1 = $1 - 59; print }' OFS=, "$scratch/body.csv" > "$scratch/after.csv"
+expect 0 "a seed that leads into the path" -- "$poise" generate --com "$scratch/after.csv" --seed "$fixtures/mocap/69_01_1_60f.bvh" -o "$scratch/s.bvh"
 
 echo "$failures failure(s)"
 [[ "$failures" -eq 0 ]]
