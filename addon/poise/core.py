@@ -478,7 +478,7 @@ def extract_com(context, armature=None, report=print_report):
 
 # --- Import BVH -----------------------------------------------------------------------------
 
-UNIT_CHOICES = ('AUTO', 'm', 'cm', 'mm', 'in')
+UNIT_CHOICES = ('AUTO', 'm', 'cm', 'mm', 'in', 'cmu')
 
 
 def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene_range=True,

@@ -112,7 +112,8 @@ class POISE_OT_import_bvh(bpy.types.Operator, ImportHelper):
         name="Units",
         items=(('AUTO', "Detect", "Judge the unit from the skeleton's leg length"),
                ('m', "Metres", ""), ('cm', "Centimetres", ""), ('mm', "Millimetres", ""),
-               ('in', "Inches", "")),
+               ('in', "Inches", ""),
+               ('cmu', "CMU units", "The CMU database's own unit, 1/0.45 inch (5.64 cm)")),
         default='AUTO')
     map_path: StringProperty(name="Joint map", subtype='FILE_PATH',
                              description="Optional JSON joint map; empty: detect")

@@ -9,8 +9,10 @@ namespace poise::cli {
 void SourceOptions::AddTo(CLI::App* app) {
   app->add_option("--map", map_path, "JSON joint map that overrides detection")
       ->check(CLI::ExistingFile);
-  app->add_option("--source-units", source_units,
-                  "length unit of the input file: m, cm, mm or in (default: detected)");
+  app->add_option(
+      "--source-units", source_units,
+      "length unit of the input file: m, cm, mm, in or cmu (CMU's 1/0.45 inch; default: "
+      "detected)");
   app->add_option("--root-mode", root_mode,
                   "how to read the root position: absolute or offset (default: detected)");
 }
@@ -22,7 +24,7 @@ RetargetOptions SourceOptions::ToRetargetOptions() const {
     options.source_units = ParseLengthUnit(source_units);
     if (!options.source_units) {
       throw CLI::ValidationError("--source-units",
-                                 "expected m, cm, mm or in, got '" + source_units + "'");
+                                 "expected m, cm, mm, in or cmu, got '" + source_units + "'");
     }
   }
   if (root_mode == "absolute") options.root_mode = RootPositionMode::kAbsolute;

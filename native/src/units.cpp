@@ -28,6 +28,8 @@ double MetresPerUnit(LengthUnit unit) {
       return 0.001;
     case LengthUnit::kInch:
       return 0.0254;
+    case LengthUnit::kCmu:
+      return 0.0254 / 0.45;
   }
   return 1.0;
 }
@@ -42,6 +44,8 @@ const char* LengthUnitName(LengthUnit unit) {
       return "mm";
     case LengthUnit::kInch:
       return "in";
+    case LengthUnit::kCmu:
+      return "cmu";
   }
   return "?";
 }
@@ -54,12 +58,13 @@ std::optional<LengthUnit> ParseLengthUnit(const std::string& text) {
   if (t == "cm") return LengthUnit::kCentimetre;
   if (t == "mm") return LengthUnit::kMillimetre;
   if (t == "in" || t == "inch" || t == "inches") return LengthUnit::kInch;
+  if (t == "cmu") return LengthUnit::kCmu;
   return std::nullopt;
 }
 
 UnitGuess GuessLengthUnit(double thigh_plus_shin) {
   const LengthUnit units[] = {LengthUnit::kMetre, LengthUnit::kCentimetre, LengthUnit::kInch,
-                              LengthUnit::kMillimetre};
+                              LengthUnit::kMillimetre, LengthUnit::kCmu};
   UnitGuess best;
   double best_distance = INFINITY;
   for (LengthUnit unit : units) {
@@ -75,11 +80,12 @@ UnitGuess GuessLengthUnit(double thigh_plus_shin) {
   if (!(best.hip_height_m >= kMinPlausibleHipHeightM &&
         best.hip_height_m <= kMaxPlausibleHipHeightM)) {
     why << "cannot tell the length unit: thigh + shin measure " << thigh_plus_shin
-        << " file units, which is no adult body in m, cm, mm or inches; pass the unit "
-           "(--source-units m|cm|mm|in)";
+        << " file units, which is no adult body in m, cm, mm, inches or CMU units; pass "
+           "the unit (--source-units m|cm|mm|in|cmu)";
     throw std::runtime_error(why.str());
   }
-  why << "thigh + shin = " << thigh_plus_shin << " file units; as " << LengthUnitName(best.unit)
+  why << "thigh + shin = " << thigh_plus_shin << " file units; as "
+      << (best.unit == LengthUnit::kCmu ? "CMU units (1/0.45 inch)" : LengthUnitName(best.unit))
       << " the standing hips are ~" << std::round(best.hip_height_m * 100) / 100 << " m";
   best.reason = why.str();
   return best;

@@ -625,7 +625,9 @@ TEST_P(RetargetFamily, UnitsAreDetectedAndOutputIsMetres) {
     double metres;
   } cases[] = {{1.0, LengthUnit::kCentimetre, 0.01},
                {0.01, LengthUnit::kMetre, 1.0},
-               {1 / 2.54, LengthUnit::kInch, 0.0254}};
+               {1 / 2.54, LengthUnit::kInch, 0.0254},
+               // CMU's own unit, 1/0.45 inch: thigh + shin about 14.8 units.
+               {0.45 / 2.54, LengthUnit::kCmu, 0.0254 / 0.45}};
   double hip_height = NAN;
   for (const auto& c : cases) {
     MotionSpec m;
@@ -642,6 +644,19 @@ TEST_P(RetargetFamily, UnitsAreDetectedAndOutputIsMetres) {
     EXPECT_NEAR(z, hip_height, 1e-9);
     EXPECT_NEAR(z, 0.95, 0.03);
   }
+}
+
+TEST(LengthUnits, CmuUnitIsDetectedNamedAndParsed) {
+  // The length the issue reports for a CMU file converted unscaled.
+  const UnitGuess g = GuessLengthUnit(14.7961);
+  EXPECT_EQ(g.unit, LengthUnit::kCmu);
+  EXPECT_NEAR(g.hip_height_m, 14.7961 * 1.1 * 0.0254 / 0.45, 1e-9);
+  EXPECT_NE(g.reason.find("CMU units"), std::string::npos) << g.reason;
+  EXPECT_STREQ(LengthUnitName(LengthUnit::kCmu), "cmu");
+  EXPECT_EQ(ParseLengthUnit("CMU"), LengthUnit::kCmu);
+  // Inches and centimetres stay what they were.
+  EXPECT_EQ(GuessLengthUnit(33.0).unit, LengthUnit::kInch);
+  EXPECT_EQ(GuessLengthUnit(84.0).unit, LengthUnit::kCentimetre);
 }
 
 TEST_P(RetargetFamily, GivenUnitOverridesDetection) {

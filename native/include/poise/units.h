@@ -11,11 +11,13 @@
 
 namespace poise {
 
-enum class LengthUnit { kMetre, kCentimetre, kMillimetre, kInch };
+// kCmu: the CMU motion capture database's own unit, 1 / 0.45 inch = 5.6444 cm,
+// in which files converted from its ASF/AMC without scaling are written.
+enum class LengthUnit { kMetre, kCentimetre, kMillimetre, kInch, kCmu };
 
 double MetresPerUnit(LengthUnit unit);
-const char* LengthUnitName(LengthUnit unit);  // "m", "cm", "mm", "in"
-// Parses "m", "cm", "mm", "in", "inch", "inches" (any case).
+const char* LengthUnitName(LengthUnit unit);  // "m", "cm", "mm", "in", "cmu"
+// Parses "m", "cm", "mm", "in", "inch", "inches", "cmu" (any case).
 std::optional<LengthUnit> ParseLengthUnit(const std::string& text);
 
 struct UnitGuess {
