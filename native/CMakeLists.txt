@@ -12,6 +12,7 @@ add_library(poise_core STATIC
   src/units.cpp
   src/bvh_files.cpp
   src/retarget.cpp
+  src/bind_pose.cpp
   src/resample.cpp
   src/rig_bvh.cpp
   src/clip_ops.cpp

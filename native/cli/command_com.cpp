@@ -39,6 +39,9 @@ void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
   commands->push_back(
       {app, [args] {
          RetargetResult result = LoadRigClip(args->input, args->source.ToRetargetOptions());
+         if (!result.report.dropped_frames.empty()) {
+           std::cerr << args->input << ": " << result.report.dropped_frames << "\n";
+         }
 #ifdef POISE_WITH_TORCH
          if (!args->model_body.empty()) {
            const auto model =

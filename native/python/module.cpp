@@ -302,6 +302,7 @@ std::string ReportText(const std::string& path, const RetargetReport& report) {
         << report.max_tail_error_m * 100 << " cm\n";
   }
   for (const std::string& note : report.map.notes) out << "  note: " << note << "\n";
+  if (!report.dropped_frames.empty()) out << "  note: " << report.dropped_frames << "\n";
   return out.str();
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "poise/bind_pose.h"
 #include "poise/kinematics.h"
 #include "poise/resample.h"
 #include "poise/rig_bvh.h"
@@ -272,10 +273,12 @@ void CheckFinite(const RigPose& pose, int frame, const std::string& what) {
 
 }  // namespace
 
-RetargetResult Retarget(const BvhDocument& doc, const RetargetOptions& options) {
-  if (doc.frames.empty()) throw std::runtime_error("the clip has no frames");
+RetargetResult Retarget(const BvhDocument& source, const RetargetOptions& options) {
+  if (source.frames.empty()) throw std::runtime_error("the clip has no frames");
+  BvhDocument doc = source;
   RetargetResult result;
   RetargetReport& report = result.report;
+  report.dropped_frames = DropLeadingBindPose(&doc);
   report.map =
       options.map_path.empty() ? DetectJointMap(doc) : DetectJointMap(doc, options.map_path);
   const JointMap& map = report.map;
@@ -384,11 +387,12 @@ RetargetResult Retarget(const BvhDocument& doc, const RetargetOptions& options) 
 }
 
 RetargetResult LoadRigClip(const std::string& path, const RetargetOptions& options) {
-  const BvhDocument doc = ReadBvh(path);
+  BvhDocument doc = ReadBvh(path);
   try {
     if (!IsRigDocument(doc) || !options.map_path.empty()) return Retarget(doc, options);
     RetargetResult result;
     RetargetReport& report = result.report;
+    report.dropped_frames = DropLeadingBindPose(&doc);
     report.map = DetectJointMap(doc);
     report.map.family = "poise-rig";
     if (options.source_units) {

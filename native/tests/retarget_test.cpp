@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "poise/bind_pose.h"
 #include "poise/joint_map.h"
 #include "poise/kinematics.h"
 #include "poise/resample.h"
@@ -644,6 +645,49 @@ TEST_P(RetargetFamily, UnitsAreDetectedAndOutputIsMetres) {
     EXPECT_NEAR(z, hip_height, 1e-9);
     EXPECT_NEAR(z, 0.95, 0.03);
   }
+}
+
+// A bind pose written before the motion: frame 0 with every channel zero
+// (rotations at rest, the root at the origin, far from where the motion is).
+BvhDocument WithBindPose(BvhDocument doc, double root_x) {
+  std::vector<double> bind(doc.ChannelCount(), 0.0);
+  bind[0] = root_x;
+  doc.frames.insert(doc.frames.begin(), bind);
+  return doc;
+}
+
+TEST(BindPose, ALeadingRestFrameIsDroppedWithANote) {
+  MotionSpec m;
+  m.frames = 40;
+  const BvhDocument motion = Build(Mixamo(), m);
+  ASSERT_TRUE(LeadingBindPose(motion).empty()) << "the motion itself is not a bind pose";
+  const RetargetResult plain = Retarget(motion);
+  // The rest pose at the motion's own place, then somewhere else (a teleport).
+  for (double x : {motion.frames[0][0], motion.frames[0][0] + 500.0}) {
+    const BvhDocument doc = WithBindPose(motion, x);
+    const RetargetResult r = Retarget(doc);
+    EXPECT_NE(r.report.dropped_frames.find("frame 0 dropped"), std::string::npos)
+        << "x " << x << ": " << r.report.dropped_frames;
+    EXPECT_EQ(r.report.source_frames, m.frames);
+    ASSERT_EQ(r.clip.frame_count(), plain.clip.frame_count());
+    EXPECT_LT((r.clip.poses[0].root_position - plain.clip.poses[0].root_position).norm(), 1e-9);
+  }
+  EXPECT_NE(LeadingBindPose(WithBindPose(motion, motion.frames[0][0] + 500.0)).find("jumps"),
+            std::string::npos);
+}
+
+TEST(BindPose, AClipThatStartsStillIsKept) {
+  MotionSpec m;
+  m.frames = 40;
+  BvhDocument doc = Build(Mixamo(), m);
+  doc.frames.insert(doc.frames.begin(), doc.frames.front());  // holds its first pose a frame
+  EXPECT_TRUE(LeadingBindPose(doc).empty());
+  BvhDocument short_doc = Build(Mixamo(), m);
+  short_doc.frames.resize(2);
+  EXPECT_FALSE(LeadingBindPose(WithBindPose(short_doc, 500.0)).empty())
+      << "three frames are enough to tell";
+  short_doc.frames.resize(1);
+  EXPECT_TRUE(LeadingBindPose(WithBindPose(short_doc, 500.0)).empty()) << "two are too few";
 }
 
 TEST(LengthUnits, CmuUnitIsDetectedNamedAndParsed) {

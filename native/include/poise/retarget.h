@@ -42,8 +42,9 @@ struct RetargetReport {
   RootPositionMode root_mode = RootPositionMode::kAbsolute;
   std::string root_reason;
   double source_fps = 0;
-  int source_frames = 0;
-  int frames = 0;  // at 30 fps
+  int source_frames = 0;       // after a leading bind pose is dropped
+  std::string dropped_frames;  // why frame 0 was dropped (bind_pose.h); empty: none
+  int frames = 0;              // at 30 fps
   // Position error of the 15 rig joints against their source joints, at the
   // source frame rate, metres: mean over joints and frames, and the maximum.
   double mean_joint_error_m = 0;

@@ -100,10 +100,12 @@ void PrepareDataClip(const FeatureLayout& layout, DataClip* c) {
   }
 }
 
-RigClip LoadFlooredClip(const std::string& path) {
+RigClip LoadFlooredClip(const std::string& path, std::string* out_note) {
   RigClip clip;
   try {
-    clip = WithoutTwist(LoadRigClip(path).clip);
+    const RetargetResult loaded = LoadRigClip(path);
+    if (out_note) *out_note = loaded.report.dropped_frames;
+    clip = WithoutTwist(loaded.clip);
   } catch (const std::exception& e) {
     throw std::runtime_error(
         std::string(e.what()).find(path) == std::string::npos ? path + ": " + e.what() : e.what());
@@ -177,7 +179,9 @@ DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptio
   std::vector<Loaded> loaded;
   std::vector<RigSkeleton> train_skeletons;
   for (const auto& [file, validation] : plan) {
-    RigClip clip = LoadFlooredClip(file);
+    std::string note;
+    RigClip clip = LoadFlooredClip(file, &note);
+    if (log && !note.empty()) log(file + ": " + note);
     if (clip.frame_count() < 2) continue;
     if (!validation) train_skeletons.push_back(clip.skeleton);
     loaded.push_back({file, CategoryOf(file), validation, std::move(clip)});

@@ -67,8 +67,10 @@ std::string CategoryOf(const std::string& path);
 // floor, on its own skeleton, with COM, contact labels and frame features.
 DataClip LoadDataClip(const std::string& path, const FeatureLayout& layout);
 // The clip as the data set and the evaluation read it, before conforming:
-// retargeted, twist-free, on the floor. Errors name the file.
-RigClip LoadFlooredClip(const std::string& path);
+// retargeted (a leading bind pose dropped, bind_pose.h), twist-free, on the
+// floor. Errors name the file. `out_note`, when given, receives why a frame
+// was dropped (empty: none).
+RigClip LoadFlooredClip(const std::string& path, std::string* out_note = nullptr);
 // The mean of the skeletons and of their mirror images (so it is symmetric).
 RigSkeleton MeanSkeleton(const std::vector<RigSkeleton>& skeletons);
 // True for the categories that get crouch variants (walking and standing).
