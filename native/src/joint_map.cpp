@@ -148,7 +148,16 @@ void MapByHeuristics(const BvhDocument& doc, JointMap* map) {
       if (IsAuxiliary(NormalizedJointName(doc.joints[s].name))) continue;
       if (parts[s].side != RigSide(j)) continue;
       const auto& synonyms = BodySynonyms()[j];
-      if (std::find(synonyms.begin(), synonyms.end(), parts[s].body) == synonyms.end()) continue;
+      const bool named =
+          std::find(synonyms.begin(), synonyms.end(), parts[s].body) != synonyms.end();
+      // Anatomical names (3ds Max / Biped exports): under a Collar (the
+      // clavicle), "Shoulder" is the upper arm. Elsewhere (Mixamo, CMU)
+      // "Shoulder" is the clavicle itself, whose child is the arm.
+      const int parent_joint = doc.joints[s].parent;
+      const bool shoulder_arm =
+          (j == kLeftArm || j == kRightArm) && parts[s].body == "shoulder" && parent_joint >= 0 &&
+          (parts[parent_joint].body == "collar" || parts[parent_joint].body == "clavicle");
+      if (!named && !shoulder_arm) continue;
       // Must sit below the already-mapped parent.
       const int parent = RigParent(j);
       if (parent >= 0 && map->joints[parent] >= 0 && !IsAncestor(doc, map->joints[parent], s)) {

@@ -172,6 +172,26 @@ std::vector<JointSpec> Mixamo() {
   return s;
 }
 
+// 3ds Max / Biped-derived exports: anatomical names. Under a Collar,
+// "Shoulder" is the upper arm; under the hips, "Hip" is the thigh.
+std::vector<JointSpec> Anatomical() {
+  std::vector<JointSpec> s = {
+      {"Hips", "", V(0, 95, 0)},
+      {"lowerback", "Hips", V(0, 10, 0), std::nullopt, true},
+      {"Chest", "lowerback", V(0, 12, 0), std::nullopt, true},
+      {"Chest2", "Chest", V(0, 12, 0)},
+      {"lowerneck", "Chest2", V(0, 8, 0), std::nullopt, true},
+      {"Neck", "lowerneck", V(0, 8, 0), std::nullopt, true},
+      {"Head", "Neck", V(0, 10, 1), V(0, 20, 0)},
+  };
+  for (double side : {1.0, -1.0}) {
+    const std::string x = side > 0 ? "Left" : "Right";
+    AddArm(&s, "Chest2", side, {x + "Collar", x + "Shoulder", x + "Elbow", x + "Wrist"}, true, 12);
+    AddLeg(&s, "Hips", side, {x + "Hip", x + "Knee", x + "Ankle", x + "Toe"}, false, false);
+  }
+  return s;
+}
+
 std::vector<JointSpec> Cmu31() {
   std::vector<JointSpec> s = {{"Hips", "", V(0, 95, 0)}};
   AddLeg(&s, "Hips", 1, {"LHipJoint", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase"}, true,
@@ -717,7 +737,8 @@ INSTANTIATE_TEST_SUITE_P(
     Families, RetargetFamily,
     testing::Values(FamilyCase{"Minimal", Minimal}, FamilyCase{"Mixamo", Mixamo},
                     FamilyCase{"Cmu31", Cmu31}, FamilyCase{"Lafan1", Lafan1},
-                    FamilyCase{"Unreal", UnrealStyle}, FamilyCase{"Blender", BlenderStyle}),
+                    FamilyCase{"Anatomical", Anatomical}, FamilyCase{"Unreal", UnrealStyle},
+                    FamilyCase{"Blender", BlenderStyle}),
     [](const testing::TestParamInfo<FamilyCase>& info) { return std::string(info.param.name); });
 
 TEST(RetargetRootMode, TallOffsetWithRelativeChannelsIsOffsetPlusChannels) {
