@@ -37,8 +37,13 @@ if(TARGET addon_zip)
   poise_blend_test(blend_install_zip test_install_zip.py --zip ${CMAKE_BINARY_DIR}/poise_addon.zip)
   set_tests_properties(blend_install_zip PROPERTIES
     ENVIRONMENT "BLENDER_USER_SCRIPTS=${_scripts}"
-    FIXTURES_REQUIRED poise_user_scripts)
+    FIXTURES_REQUIRED "poise_user_scripts;poise_fresh_zip")
   add_test(NAME blend_install_zip_setup
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${_scripts})
   set_tests_properties(blend_install_zip_setup PROPERTIES FIXTURES_SETUP poise_user_scripts)
+  # The zip under test is packed from this build, never one an earlier
+  # install left behind.
+  add_test(NAME addon_zip_pack
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target addon_zip)
+  set_tests_properties(addon_zip_pack PROPERTIES FIXTURES_SETUP poise_fresh_zip)
 endif()
