@@ -33,6 +33,7 @@ if(POISE_WITH_TESTS)
   target_compile_definitions(gait_test PRIVATE
     POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
     POISE_PAPER_MODEL="${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl"
+    POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures"
     POISE_GAIT_REFERENCE="${PROJECT_SOURCE_DIR}/native/paths/gait_reference.json")
   gtest_discover_tests(gait_test DISCOVERY_TIMEOUT 120)
 endif()

@@ -4,9 +4,12 @@
 // 1.2 m/s).
 #include <gtest/gtest.h>
 
+#include "dataset.h"
 #include "gait_phase.h"
 #include "model_impl.h"
 #include "poise/center_of_mass.h"
+#include "poise/clip_ops.h"
+#include "poise/evaluation.h"
 #include "poise/gait_evaluation.h"
 #include "poise/gait_metrics.h"
 #include "poise/keyed_path.h"
@@ -168,6 +171,55 @@ TEST(MakeControlPath, RefusesAFacingOfTheWrongLengthOrNotFinite) {
   EXPECT_GE(c.clamped_frames, 1);
   EXPECT_LT(c.com[5].x(), 0.3);
   EXPECT_EQ(c.com_input.size(), c.com.size());
+}
+
+// A method that returns the capture itself, moved by `shift`: ScoreClip's
+// pose errors are then known by hand (0 deg, |shift| cm of position, no
+// root-relative error) and its gait measures are the capture's.
+class ShiftedTruth : public Method {
+ public:
+  explicit ShiftedTruth(Eigen::Vector3d shift) : shift_(shift) {}
+  std::string name() const override { return "shifted truth"; }
+  RigSkeleton skeleton(const RigClip& truth) const override { return truth.skeleton; }
+  std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
+                                EvalSetting, int* out_non_finite) const override {
+    EXPECT_EQ(com.size(), truth.poses.size());
+    std::vector<RigPose> out = truth.poses;
+    for (RigPose& p : out) p.root_position += shift_;
+    *out_non_finite = 0;
+    return out;
+  }
+
+ private:
+  Eigen::Vector3d shift_;
+};
+
+TEST(ScoreClip, ScoresAMethodByHandComputableErrors) {
+  const std::string path = std::string(POISE_FIXTURES_DIR) + "/mocap/69_01_1_60f.bvh";
+  const ClipScore same = ScoreClip(ShiftedTruth({0, 0, 0}), path, EvalSetting::kAutoregressive);
+  EXPECT_EQ(same.setting, "autoregressive");
+  EXPECT_EQ(same.frames, 60);
+  EXPECT_NEAR(same.pose.joint_angle_deg, 0, 1e-6);
+  EXPECT_NEAR(same.pose.position_cm, 0, 1e-6);
+  EXPECT_NEAR(same.com_mean_cm, 0, 1e-6);
+  EXPECT_NEAR(same.heading_error_deg, 0, 1e-6);
+  EXPECT_EQ(same.gait.contact_onsets, same.gait_truth.contact_onsets);
+  EXPECT_DOUBLE_EQ(same.gait.skating_cm_s, same.gait_truth.skating_cm_s);
+  // The clip as ScoreClip reads it, measured independently.
+  const RigClip truth = LoadFlooredClip(path);
+  const GaitMeasures direct = MeasureGait(truth);
+  EXPECT_DOUBLE_EQ(same.gait_truth.skating_cm_s, direct.skating_cm_s);
+  EXPECT_EQ(same.gait_truth.contact_onsets, direct.contact_onsets);
+
+  const ClipScore moved = ScoreClip(ShiftedTruth({0.06, 0.08, 0}), path, EvalSetting::kTeacher);
+  EXPECT_NEAR(moved.pose.position_cm, 10.0, 1e-6) << "a 6-8-10 cm shift";
+  EXPECT_NEAR(moved.pose.root_relative_cm, 0, 1e-6);
+  EXPECT_NEAR(moved.pose.joint_angle_deg, 0, 1e-6);
+  EXPECT_NEAR(moved.com_mean_cm, 10.0, 1e-6);
+  EXPECT_NEAR(moved.com_max_cm, 10.0, 1e-6);
+  // The keyed setting hands the method the animator-keyed COM path.
+  const ClipScore keyed = ScoreClip(ShiftedTruth({0, 0, 0}), path, EvalSetting::kStandingKeyed);
+  EXPECT_GT(keyed.com_mean_cm, 0.05) << "the truth does not follow a keyed path exactly";
 }
 
 }  // namespace
