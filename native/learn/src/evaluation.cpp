@@ -20,13 +20,6 @@ namespace {
 // outside the training distribution".
 constexpr double kOutOfDistributionSigma = 6.0;
 
-// The standing pose of `model` rotated to `heading`, its COM under `com`.
-RigPose StandingAt(const Model& model, const Eigen::Vector3d& com, double heading) {
-  MotionGenerator g(std::shared_ptr<const Model>(&model, [](const Model*) {}));
-  g.ResetStanding(com, heading);
-  return g.pose();
-}
-
 class ModelMethod : public Method {
  public:
   ModelMethod(std::shared_ptr<const Model> model, std::string name, GeneratorOptions options,
@@ -50,7 +43,7 @@ class ModelMethod : public Method {
     } else if (setting == EvalSetting::kAutoregressive) {
       out = GenerateMotion(model_, com, headings, {truth.poses.front()}, options_, {}, &stats);
     } else {
-      const RigPose start = StandingAt(*model_, com.front(), facing.front());
+      const RigPose start = StandingPoseAt(*model_, com.front(), facing.front());
       out = GenerateMotion(model_, com, headings, {start}, options_, {}, &stats);
     }
     *out_non_finite = stats.non_finite_frames;

@@ -73,19 +73,37 @@ MotionGenerator::MotionGenerator(std::shared_ptr<const Model> model, GeneratorOp
   ResetStanding(Eigen::Vector3d(0, 0, 0));
 }
 
-void MotionGenerator::ResetStanding(const Eigen::Vector3d& com, double heading) {
-  RigPose standing = model_->standing_pose();
+RigPose StandingPoseAt(const Model& model, const Eigen::Vector3d& com, double heading) {
+  RigPose standing = model.standing_pose();
   const Eigen::Quaterniond yaw(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()));
   standing.local_rotations[kHips] = (yaw * standing.local_rotations[kHips]).normalized();
   standing.root_position = yaw * standing.root_position;
   // Put the standing COM under the requested one (floor height unchanged).
-  const Eigen::Vector3d offset = com - CenterOfMass(model_->skeleton(), standing);
+  const Eigen::Vector3d offset = com - CenterOfMass(model.skeleton(), standing);
   standing.root_position.x() += offset.x();
   standing.root_position.y() += offset.y();
-  Reset({standing});  // the standing phase (gait_phase.h)
+  return standing;
+}
+
+void MotionGenerator::ResetStanding(const Eigen::Vector3d& com, double heading) {
+  Reset({StandingPoseAt(*model_, com, heading)});  // the standing phase (gait_phase.h)
 }
 
 void MotionGenerator::Reset(const std::vector<RigPose>& history) {
+  // A single pose is taken to be standing (gait_phase.h); a longer history
+  // implies the phase of its own steps, one frame on.
+  double phase = kGaitStandingPhase;
+  if (history.size() >= 2 && model_->impl().layout.phase) {
+    RigClip clip;
+    clip.skeleton = model_->skeleton();
+    clip.poses = history;
+    const std::vector<double> labels = GaitPhase(FootContacts(clip));
+    phase = labels.back() + GaitPhaseRate(labels).back();
+  }
+  Reset(history, phase);
+}
+
+void MotionGenerator::Reset(const std::vector<RigPose>& history, double phase) {
   if (history.empty()) throw std::invalid_argument("Reset needs at least one pose");
   const int h = model_->history();
   history_.clear();
@@ -99,16 +117,7 @@ void MotionGenerator::Reset(const std::vector<RigPose>& history) {
   output_ = predicted_ = history_.back();
   last_com_ = CenterOfMass(model_->skeleton(), history_.back());
   foot_lock_.Reset();
-  // A single pose is taken to be standing (gait_phase.h).
-  phase_ = kGaitStandingPhase;
-  if (history.size() >= 2 && model_->impl().layout.phase) {
-    // The phase the history's own steps imply, one frame on.
-    RigClip clip;
-    clip.skeleton = model_->skeleton();
-    clip.poses = history;
-    const std::vector<double> phase = GaitPhase(FootContacts(clip));
-    phase_ = phase.back() + GaitPhaseRate(phase).back();
-  }
+  phase_ = phase;
 }
 
 const RigPose& MotionGenerator::pose() const { return output_; }
@@ -248,8 +257,9 @@ std::vector<RigPose> GenerateTeacherForced(std::shared_ptr<const Model> model,
   out.reserve(com_path.size());
   for (int f = 0; f < static_cast<int>(com_path.size()); ++f) {
     const int end = std::max(1, std::min(f, n)), begin = std::max(0, end - h);
-    generator.Reset(std::vector<RigPose>(truth.begin() + begin, truth.begin() + end));
-    generator.set_phase(phase[std::min(f, n - 1)]);
+    // The capture's phase: no estimate from the history every frame.
+    generator.Reset(std::vector<RigPose>(truth.begin() + begin, truth.begin() + end),
+                    phase[std::min(f, n - 1)]);
     out.push_back(generator.Step(control, f));
   }
   if (out_stats) {

@@ -118,21 +118,27 @@ struct GeneratorStats {
   int non_finite_frames = 0;
 };
 
+// The model's standing pose turned to `heading_radians` (about Z, 0 facing
+// -Y) with its COM under `com` (x, y of `com`; the model's standing height).
+RigPose StandingPoseAt(const Model& model, const Eigen::Vector3d& com,
+                       double heading_radians = 0.0);
+
 class MotionGenerator {
  public:
   explicit MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options = {});
 
-  // History of H copies of the model's standing pose, placed so that its COM
-  // is under `com` (x, y of `com`; the standing height of the model).
+  // History of H copies of StandingPoseAt(model, com, heading_radians).
   void ResetStanding(const Eigen::Vector3d& com, double heading_radians = 0.0);
   // History from real poses (any count >= 1: shorter histories are padded by
   // repeating the first pose). Poses are on the model's rig skeleton. The gait
   // phase is taken from the history's foot contacts (a single pose: the
   // standing phase, gait_phase.h kGaitStandingPhase).
   void Reset(const std::vector<RigPose>& history);
+  // The same with the gait phase (cycles) known, e.g. the capture's when
+  // teacher forcing: nothing is estimated.
+  void Reset(const std::vector<RigPose>& history, double phase);
   // The gait phase (cycles) the next Step() reads; kGaitStandingPhase after
   // ResetStanding.
-  void set_phase(double phase) { phase_ = phase; }
   double phase() const { return phase_; }
 
   // Predicts the pose at `frame` of `control` (the model may look at future
