@@ -296,7 +296,7 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
                                                       rotations))
         com_mean, com_max = quality.com_error_cm(com, target)
         gait = result["gait"]
-        report_lines = quality.gait_report(gait, com30, gait_reference())
+        report_lines = quality.gait_report(gait, gait_reference())
     except Exception:
         bpy.data.actions.remove(action)
         raise

@@ -7,25 +7,11 @@ import math
 
 import numpy as np
 
-RIG_FPS = 30.0
-# The COM moves when it is faster than this (m/s), as in gait_metrics.h.
-MOVING_SPEED = 0.15
-
 
 def com_error_cm(com, target):
     """(mean, max) distance between two COM tracks (N, 3), centimetres."""
     d = np.linalg.norm(np.asarray(com) - np.asarray(target), axis=-1)
     return float(d.mean() * 100.0), float(d.max() * 100.0)
-
-
-def moving_speed(com30):
-    """Mean horizontal COM speed (m/s) over the frames where it moves, 30 fps."""
-    com30 = np.asarray(com30, dtype=float)
-    if len(com30) < 3:
-        return 0.0
-    speed = np.linalg.norm(com30[2:, :2] - com30[:-2, :2], axis=1) * RIG_FPS / 2
-    moving = speed[speed > MOVING_SPEED]
-    return float(moving.mean()) if len(moving) else 0.0
 
 
 def steps_reference(reference, speed):
@@ -41,10 +27,12 @@ def _number(value, fmt):
     return fmt % value if value is not None and math.isfinite(value) else "-"
 
 
-def gait_report(gait, com30, reference):
-    """Short lines for the panel and the operator's report."""
+def gait_report(gait, reference):
+    """Short lines for the panel and the operator's report; `gait` is the
+    dict `_poise.generate` returns (gait_metrics.h, and the path's moving
+    speed, gait_evaluation.h MovingSpeed)."""
     walk = ((reference or {}).get("skating_cm_s") or {}).get("walk")
-    speed = moving_speed(com30)
+    speed = gait["moving_speed_m_s"]
     lines = []
     skate = "Skate %s cm/s" % _number(gait["skating_cm_s"], "%.0f")
     if walk is not None:

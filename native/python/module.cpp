@@ -25,6 +25,7 @@
 #include "poise/bvh.h"
 #include "poise/center_of_mass.h"
 #include "poise/com_constraint.h"
+#include "poise/gait_evaluation.h"
 #include "poise/gait_metrics.h"
 #include "poise/joint_map.h"
 #include "poise/kinematics.h"
@@ -276,7 +277,9 @@ py::dict Generate(
   out["root"] = root;
   out["rotations"] = rotations;
   out["contacts"] = ContactsArray(clip);
-  out["gait"] = GaitDict(MeasureGait(clip));
+  py::dict gait = GaitDict(MeasureGait(clip));
+  gait["moving_speed_m_s"] = MovingSpeed(com_path);  // of the path asked for
+  out["gait"] = gait;
   out["clamped_com_frames"] = stats.clamped_com_frames;
   out["non_finite_frames"] = stats.non_finite_frames;
   return out;
@@ -449,7 +452,8 @@ PYBIND11_MODULE(_poise, m) {
         "(default: standing under com[0]). headings (N,): the facing, radians about Z, 0\n"
         "facing -Y (default: the direction of travel). progress(done, total) -> False\n"
         "cancels (RuntimeError('cancelled')). Returns dict(root (N, 3), rotations\n"
-        "(N, 15, 4), contacts (N, 2) bool, gait (dict of the gait measures),\n"
+        "(N, 15, 4), contacts (N, 2) bool, gait (dict of the gait measures and the path's\n"
+        "moving_speed_m_s),\n"
         "clamped_com_frames, non_finite_frames).");
   m.def(
       "lift_feet_onto_floor",
