@@ -1,4 +1,5 @@
-# --- poise_core: BVH, rig, kinematics, retargeting. Never links LibTorch. ---
+# --- poise_core: BVH, rig, kinematics, retargeting, the model and generation
+# (the torch-free network runtime). Never links LibTorch. ---
 add_library(poise_core STATIC
   src/bvh_reader.cpp
   src/bvh_writer.cpp
@@ -23,6 +24,15 @@ add_library(poise_core STATIC
   src/leg_ik.cpp
   src/com_constraint.cpp
   src/foot_planting.cpp
+  src/foot_lock.cpp
+  src/crouch_variant.cpp
+  src/pose_features.cpp
+  src/gait_phase.cpp
+  src/history_window.cpp
+  src/model.cpp
+  src/network_kernels.cpp
+  src/network_runtime.cpp
+  src/motion_generator.cpp
 )
 target_include_directories(poise_core PUBLIC include PRIVATE src)
 target_link_libraries(poise_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

@@ -1,17 +1,13 @@
-# --- poise_learn: data set, networks, training, generation (LibTorch). ---
+# --- poise_learn: data set, LibTorch networks, training, evaluation. ---
 add_library(poise_learn STATIC
-  src/pose_features.cpp
   src/pose_network.cpp
-  src/model.cpp
+  src/torch_model.cpp
+  src/torch_reference.cpp
   src/dataset.cpp
   src/training.cpp
-  src/motion_generator.cpp
-  src/foot_lock.cpp
   src/evaluation.cpp
-  src/crouch_variant.cpp
   src/torch_kinematics.cpp
   src/rollout_tracks.cpp
-  src/gait_phase.cpp
   src/gait_evaluation.cpp
 )
 target_include_directories(poise_learn PUBLIC include PRIVATE src)
@@ -26,6 +22,14 @@ if(POISE_WITH_TESTS)
   target_compile_definitions(learn_test PRIVATE
     POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures")
   gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 120)
+
+  add_executable(runtime_test tests/runtime_test.cpp)
+  target_link_libraries(runtime_test PRIVATE poise_learn GTest::gtest GTest::gtest_main)
+  target_include_directories(runtime_test PRIVATE src)
+  target_compile_definitions(runtime_test PRIVATE
+    POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
+    POISE_PAPER_MODEL="${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl")
+  gtest_discover_tests(runtime_test DISCOVERY_TIMEOUT 120)
 
   add_executable(gait_test tests/gait_test.cpp)
   target_link_libraries(gait_test PRIVATE poise_learn GTest::gtest GTest::gtest_main)

@@ -5,22 +5,17 @@
 #include <fstream>
 #include <map>
 
-#include "crouch_variant.h"
-#include "gait_phase.h"
 #include "poise/bvh_files.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
+#include "poise/crouch_variant.h"
+#include "poise/gait_phase.h"
 #include "poise/kinematics.h"
 #include "poise/path_filter.h"
 #include "poise/retarget.h"
 
 namespace poise {
-namespace {
-
-constexpr double kContactHeight = 0.04;  // m above the floor
-constexpr double kContactSpeed = 0.5;    // m/s
-
-}  // namespace
+namespace {}  // namespace
 
 long DataSet::train_frames() const {
   long n = 0;
@@ -59,28 +54,6 @@ std::string CategoryOf(const std::string& path) {
     if (dir == dir.root_path()) break;
   }
   return "uncategorised";
-}
-
-std::vector<std::array<float, 2>> FootContacts(const RigClip& clip) {
-  std::vector<std::array<float, 2>> contacts(clip.poses.size(), {0.f, 0.f});
-  std::vector<RigGlobalPose> g(clip.poses.size());
-  for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(clip.skeleton, clip.poses[f], &g[f]);
-  for (size_t f = 0; f < g.size(); ++f) {
-    const size_t prev = f > 0 ? f - 1 : f, next = f + 1 < g.size() ? f + 1 : f;
-    for (int side = 0; side < 2; ++side) {
-      const int foot = side == 0 ? kLeftFoot : kRightFoot;
-      bool planted = false;
-      for (FootPoint point : {FootPoint::kAnkle, FootPoint::kToe}) {
-        auto at = [&](size_t i) { return FootPointPosition(g[i], foot, point); };
-        const Eigen::Vector3d p = at(f);
-        const Eigen::Vector3d v =
-            (at(next) - at(prev)) * (RigClip::kFps / std::max<size_t>(1, next - prev));
-        if (p.z() < kContactHeight && std::hypot(v.x(), v.y()) < kContactSpeed) planted = true;
-      }
-      contacts[f][side] = planted ? 1.f : 0.f;
-    }
-  }
-  return contacts;
 }
 
 void PrepareDataClip(const FeatureLayout& layout, DataClip* c) {
@@ -229,27 +202,6 @@ DataSet BuildDataSet(const std::vector<std::string>& folders, const DataSetOptio
         std::to_string(variant_frames) + " frames)");
   }
   return set;
-}
-
-void FeaturesInFrame(const FeatureLayout& layout, const float* world_features,
-                     const Eigen::Vector3d& root_world, const Eigen::Quaterniond& hips_world,
-                     const BodyFrame& frame, float* out) {
-  const int p = layout.pose_size();
-  std::copy_n(world_features, p, out);
-  const Eigen::Vector3d root = frame.ToBody(root_world);
-  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(frame.yaw, Eigen::Vector3d::UnitZ()));
-  const Eigen::Quaterniond hips = yaw.conjugate() * hips_world;
-  if (layout.preset == Preset::kPaper) {
-    Eigen::AngleAxisd aa(hips.w() < 0 ? Eigen::Quaterniond(-hips.coeffs()) : hips);
-    const Eigen::Vector3d v = aa.axis() * aa.angle();
-    for (int k = 0; k < 3; ++k) {
-      out[k] = static_cast<float>(v[k]);
-      out[45 + k] = static_cast<float>(root[k]);
-    }
-  } else {
-    for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(root[k]);
-    ToSixD(hips.toRotationMatrix(), out + 3);
-  }
 }
 
 namespace {

@@ -20,8 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "poise/gait_phase.h"
 #include "poise/path_filter.h"
-#include "pose_features.h"
+#include "poise/pose_features.h"
 
 namespace poise {
 
@@ -89,16 +90,5 @@ void WriteSample(const FeatureLayout& layout, const DataClip& clip, int t, bool 
 
 // The facing the data set teaches (path_filter.h FacingHeadings).
 inline std::vector<double> FacingOf(const RigClip& clip) { return FacingHeadings(clip); }
-
-// Pose features stored in the identity frame (world_features, as EncodePose
-// writes them with BodyFrame{}) re-expressed in `frame`: only the root and the
-// Hips depend on the frame, so they are patched. Writes pose_size() values.
-void FeaturesInFrame(const FeatureLayout& layout, const float* world_features,
-                     const Eigen::Vector3d& root_world, const Eigen::Quaterniond& hips_world,
-                     const BodyFrame& frame, float* out);
-
-// Contact labels: a foot is planted when its lowest point is within 4 cm of
-// the floor and moves slower than 0.5 m/s.
-std::vector<std::array<float, 2>> FootContacts(const RigClip& clip);
 
 }  // namespace poise

@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "dataset.h"
-#include "model_impl.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "poise/keyed_path.h"
@@ -51,14 +50,14 @@ class ModelMethod : public Method {
   }
 
   int OutOfDistribution(const std::vector<RigPose>& poses) const override {
-    const ModelImpl& impl = model_->impl();
-    const int p = impl.layout.pose_size();
+    const FeatureLayout& layout = model_->layout();
+    const int p = layout.pose_size();
     std::vector<float> f(p);
-    const float* mean = impl.norm.out_mean.data_ptr<float>();
-    const float* std = impl.norm.out_std.data_ptr<float>();
+    const float* mean = model_->tensor("norm.out_mean").values.data();
+    const float* std = model_->tensor("norm.out_std").values.data();
     int count = 0;
     for (size_t t = 1; t < poses.size(); ++t) {
-      EncodePose(impl.layout, poses[t], BodyFrameOf(poses[t - 1]), f.data());
+      EncodePose(layout, poses[t], BodyFrameOf(poses[t - 1]), f.data());
       for (int k = 0; k < p; ++k) {
         if (std::abs(f[k] - mean[k]) > kOutOfDistributionSigma * std[k]) {
           ++count;

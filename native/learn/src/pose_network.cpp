@@ -4,12 +4,6 @@
 
 namespace poise {
 
-int PoseNetworkOptions::TrunkLength() const {
-  int length = history;
-  for (int layer = 0; layer < 3; ++layer) length = (length - kernel + 1) / 2;  // conv, pool 2
-  return length;
-}
-
 PoseNetworkImpl::PoseNetworkImpl(const PoseNetworkOptions& options) : options_(options) {
   if (options.TrunkLength() < 1) {
     throw std::invalid_argument("history of " + std::to_string(options.history) +

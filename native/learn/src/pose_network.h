@@ -10,22 +10,12 @@
 
 #include <torch/torch.h>
 
+#include "poise/model.h"
+
 namespace poise {
 
-struct PoseNetworkOptions {
-  int pose_size = 48;  // features per history frame (input channels)
-  int history = 90;    // frames of history
-  int com_size = 3;    // COM inputs
-  int output_size = 48;
-  int hidden = 256;  // width of the first FC layer (not given in the paper)
-  int kernel = 10;
-  std::array<int, 3> channels{32, 64, 128};
-  bool fc_relu = false;
-  double dropout = 0.0;
-
-  // Length of the trunk's output sequence for this history (3 for H = 90).
-  int TrunkLength() const;
-};
+// The sizes (model.h NetworkShape; dropout is used in training only).
+using PoseNetworkOptions = NetworkShape;
 
 class PoseNetworkImpl : public torch::nn::Module {
  public:

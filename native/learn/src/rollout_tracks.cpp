@@ -15,7 +15,7 @@ RolloutTracks::RolloutTracks(const std::vector<DataClip>* clips, const FeatureLa
     : clips_(clips), layout_(layout), rng_(seed) {
   long total = 0;
   for (const DataClip& c : *clips_) cumulative_frames_.push_back(total += c.clip.frame_count());
-  tracks_.resize(total > 0 ? tracks : 0);
+  tracks_.assign(total > 0 ? tracks : 0, Track(layout_));
   for (Track& t : tracks_) Restart(&t);
 }
 
@@ -31,15 +31,9 @@ void RolloutTracks::Restart(Track* track) {
   track->frame = std::max(1, static_cast<int>(sample - (cumulative_frames_[track->clip] - n)));
   track->left = std::uniform_int_distribution<int>(kMinLength, kMaxLength)(rng_);
   track->facing_given = std::uniform_int_distribution<int>(0, 1)(rng_) == 1;
-  const int h = layout_.history, p = layout_.pose_size();
-  track->history.resize(h);
-  for (int k = 0; k < h; ++k) {
-    const int f = std::max(0, track->frame - h + k);
-    Frame& frame = track->history[k];
-    frame.world_features.assign(c.world_features.begin() + static_cast<size_t>(f) * p,
-                                c.world_features.begin() + static_cast<size_t>(f + 1) * p);
-    frame.pose = c.clip.poses[f];
-  }
+  const int h = layout_.history;
+  track->history.Clear();
+  for (int k = 0; k < h; ++k) track->history.Push(c.clip.poses[std::max(0, track->frame - h + k)]);
 }
 
 void RolloutTracks::WriteSamples(float* history, float* com, float* target) const {
@@ -47,13 +41,8 @@ void RolloutTracks::WriteSamples(float* history, float* com, float* target) cons
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const Track& t = tracks_[i];
     const DataClip& c = (*clips_)[t.clip];
-    const BodyFrame frame = BodyFrameOf(t.history.back().pose);
-    float* hi = history + i * h * p;
-    for (int k = 0; k < h; ++k) {
-      const Frame& f = t.history[k];
-      FeaturesInFrame(layout_, f.world_features.data(), f.pose.root_position,
-                      f.pose.local_rotations[kHips], frame, hi + k * p);
-    }
+    const BodyFrame frame = BodyFrameOf(t.history.back());
+    t.history.Encode(frame, history + i * h * p);
     EncodeControl(layout_, c.com_input, t.facing_given ? &c.headings : nullptr, t.frame, frame,
                   c.phase[t.frame], com + i * layout_.com_size());
     float* ti = target + i * o;
@@ -68,25 +57,20 @@ void RolloutTracks::WriteSamples(float* history, float* com, float* target) cons
 }
 
 void RolloutTracks::Advance(const float* outputs, int stride) {
-  const int p = layout_.pose_size();
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& t = tracks_[i];
     const DataClip& c = (*clips_)[t.clip];
-    const BodyFrame frame = BodyFrameOf(t.history.back().pose);
-    Frame next;
-    next.pose = DecodePose(layout_, outputs + i * stride, frame);
-    next.world_features.resize(p);
-    EncodePose(layout_, next.pose, BodyFrame{}, next.world_features.data());
-    const Eigen::Vector3d drift = next.pose.root_position - c.clip.poses[t.frame].root_position;
-    bool finite = next.pose.root_position.allFinite();
-    for (float v : next.world_features) finite = finite && std::isfinite(v);
+    const BodyFrame frame = BodyFrameOf(t.history.back());
+    const RigPose next = DecodePose(layout_, outputs + i * stride, frame);
+    const Eigen::Vector3d drift = next.root_position - c.clip.poses[t.frame].root_position;
+    bool finite = next.root_position.allFinite();
+    for (const auto& q : next.local_rotations) finite = finite && q.coeffs().allFinite();
     ++t.frame;
     if (!finite || --t.left <= 0 || t.frame >= c.clip.frame_count() || drift.norm() > kMaxDrift) {
       Restart(&t);
       continue;
     }
-    t.history.erase(t.history.begin());
-    t.history.push_back(std::move(next));
+    t.history.Push(next);
   }
 }
 

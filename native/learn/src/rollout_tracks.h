@@ -14,7 +14,8 @@
 //  - the gait phase input is the capture's (the phase is a clock the
 //    generator integrates, so it is taught as a control, like the COM), and
 //    half the tracks are given the capture's facing;
-//  - the step's predictions (no gradient) are appended to the histories;
+//  - the step's predictions (no gradient) are appended to the histories,
+//    which are the generator's HistoryWindow (the same encoding as a bake);
 //  - a track restarts elsewhere after its length (a random 8-48 frames) or
 //    when its root has drifted more than 0.5 m from the capture's.
 // This is DAgger with the capture as the expert, done online: a rollout sample
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "dataset.h"
+#include "poise/history_window.h"
 
 namespace poise {
 
@@ -47,16 +49,14 @@ class RolloutTracks {
   void Advance(const float* outputs, int stride);
 
  private:
-  struct Frame {
-    std::vector<float> world_features;  // pose_size, identity frame
-    RigPose pose;
-  };
   struct Track {
+    explicit Track(const FeatureLayout& layout) : history(layout) {}
     int clip = 0;
     int frame = 0;  // the frame to predict next
     int left = 0;   // frames before a restart
     bool facing_given = false;
-    std::vector<Frame> history;
+    // The poses the network reads, encoded as a bake encodes them.
+    HistoryWindow history;
   };
   void Restart(Track* track);
 

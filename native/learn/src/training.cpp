@@ -13,10 +13,10 @@
 #include <random>
 
 #include "dataset.h"
-#include "model_impl.h"
 #include "poise/clip_ops.h"
 #include "rollout_tracks.h"
 #include "torch_kinematics.h"
+#include "torch_model.h"
 
 namespace poise {
 namespace {
@@ -194,7 +194,7 @@ struct Validation {
   double com_m = -1;  // -1: not measured
 };
 
-Validation Evaluate(ModelImpl& impl, const std::vector<DataClip>& clips,
+Validation Evaluate(TorchModel& impl, const std::vector<DataClip>& clips,
                     const std::vector<SampleRef>& samples, int batch_size) {
   torch::NoGradGuard no_grad;
   impl.network->eval();
@@ -285,7 +285,7 @@ TrainingResult Train(const TrainingOptions& options) {
       std::to_string(data.validation.size()) + " validation clips (" +
       std::to_string(data.validation_frames()) + " frames)");
 
-  auto impl = std::make_unique<ModelImpl>(layout, recipe.network);
+  auto impl = std::make_unique<TorchModel>(layout, recipe.network);
   std::vector<SampleRef> train_samples = AllSamples(data.train);
   std::vector<SampleRef> validation_samples = AllSamples(data.validation);
   if (validation_samples.size() > 20000) {
@@ -524,9 +524,7 @@ TrainingResult Train(const TrainingOptions& options) {
     archive.write("epoch", torch::tensor(epoch + 1));
     archive.write("com_offsets", OffsetsTensor(layout));
     archive.save_to(checkpoint);
-    // Save through a temporary Model view of the same impl.
-    auto view = ModelImpl::MakeModel(std::make_unique<ModelImpl>(*impl));
-    view->Save(options.output);
+    impl->ToModel()->Save(options.output);
   }
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   result.model = Model::Load(options.output);

@@ -5,15 +5,15 @@
 #include <gtest/gtest.h>
 
 #include "dataset.h"
-#include "gait_phase.h"
-#include "model_impl.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "poise/evaluation.h"
 #include "poise/gait_evaluation.h"
 #include "poise/gait_metrics.h"
+#include "poise/gait_phase.h"
 #include "poise/keyed_path.h"
 #include "poise/motion_generator.h"
+#include "torch_model.h"
 
 namespace poise {
 namespace {
@@ -127,7 +127,7 @@ TEST(ShippedModel, WalksASmoothKeyedPathFromStandingWithPlantedSteps) {
 
 TEST(ShippedModel, ReadsTheFilteredComTheFacingAndThePhase) {
   const auto model = Model::Load(POISE_SHIPPED_MODEL);
-  const FeatureLayout& layout = model->impl().layout;
+  const FeatureLayout& layout = model->layout();
   EXPECT_TRUE(layout.phase);
   EXPECT_TRUE(layout.facing);
   EXPECT_EQ(layout.com_sigma_xy, 10);
@@ -139,7 +139,7 @@ TEST(ModelFile, ModelsWrittenBeforeTheControlInputsStillLoadAndRun) {
   // The paper baseline was written before facing and phase existed: its
   // header has no "control" block.
   const auto model = Model::Load(POISE_PAPER_MODEL);
-  const FeatureLayout& layout = model->impl().layout;
+  const FeatureLayout& layout = model->layout();
   EXPECT_FALSE(layout.phase);
   EXPECT_FALSE(layout.facing);
   EXPECT_EQ(layout.com_sigma_xy, 0);

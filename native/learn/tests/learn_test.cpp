@@ -9,16 +9,16 @@
 #include <fstream>
 #include <random>
 
-#include "crouch_variant.h"
 #include "dataset.h"
-#include "model_impl.h"
 #include "poise/center_of_mass.h"
+#include "poise/crouch_variant.h"
 #include "poise/kinematics.h"
 #include "poise/motion_generator.h"
 #include "poise/path_filter.h"
 #include "poise/training.h"
 #include "rollout_tracks.h"
 #include "torch_kinematics.h"
+#include "torch_model.h"
 
 namespace poise {
 namespace {
@@ -130,11 +130,11 @@ std::shared_ptr<Model> RandomModel(Preset preset) {
   options.com_size = layout.com_size();
   options.output_size = layout.output_size();
   options.hidden = 32;
-  auto impl = std::make_unique<ModelImpl>(layout, options);
+  auto impl = std::make_unique<TorchModel>(layout, options);
   impl->skeleton = DefaultRigSkeleton();
   impl->standing_pose.root_position = {0, 0, 0.95};
   impl->norm.out_std = impl->norm.out_std * 0.01;  // small, smooth random motion
-  return ModelImpl::MakeModel(std::move(impl));
+  return impl->ToModel();
 }
 
 fs::path TempPath(const std::string& name) {
@@ -214,10 +214,11 @@ TEST(ModelFile, SaveLoadRoundTripPredictsTheSame) {
     EXPECT_EQ(loaded->preset(), PresetName(preset));
     EXPECT_EQ(loaded->history(), 72);
     torch::manual_seed(3);
-    const FeatureLayout& layout = model->impl().layout;
+    const FeatureLayout& layout = model->layout();
     const torch::Tensor h = torch::randn({4, layout.history, layout.pose_size()});
     const torch::Tensor c = torch::randn({4, layout.com_size()});
-    EXPECT_TRUE(torch::equal(model->impl().Predict(h, c), loaded->impl().Predict(h, c)))
+    EXPECT_TRUE(torch::equal(TorchModel::FromModel(*model)->Predict(h, c),
+                             TorchModel::FromModel(*loaded)->Predict(h, c)))
         << PresetName(preset);
   }
 }
@@ -520,7 +521,7 @@ TEST(Training, TheComWindowIsAnOptionThatTheModelFileKeeps) {
   fs::remove(options.output + ".ckpt");
   Train(options);
   const auto model = Model::Load(options.output);
-  EXPECT_EQ(model->impl().layout.com_offsets, (std::vector<int>{0, 3, 7}));
+  EXPECT_EQ(model->layout().com_offsets, (std::vector<int>{0, 3, 7}));
   EXPECT_NE(model->Describe().find("COM input at t and t+3,7"), std::string::npos)
       << model->Describe();
   const std::vector<Eigen::Vector3d> path(20, Eigen::Vector3d(0, 0, 0.9));

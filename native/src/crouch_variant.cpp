@@ -1,4 +1,4 @@
-#include "crouch_variant.h"
+#include "poise/crouch_variant.h"
 
 #include <cmath>
 

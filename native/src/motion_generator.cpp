@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "dataset.h"
-#include "gait_phase.h"
-#include "model_impl.h"
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
 #include "poise/foot_planting.h"
+#include "poise/gait_phase.h"
 #include "poise/kinematics.h"
 #include "poise/leg_ik.h"
 #include "poise/path_filter.h"
+#include "poise/pose_features.h"
 
 namespace poise {
 namespace {
@@ -55,7 +54,7 @@ ControlPath MakeControlPath(const Model& model, const std::vector<Eigen::Vector3
                                   " is not a finite number");
     }
   }
-  const FeatureLayout& layout = model.impl().layout;
+  const FeatureLayout& layout = model.layout();
   control.com_input = ComInputPath(layout, control.com);
   if (layout.facing) {
     if (!headings.empty()) {
@@ -68,8 +67,13 @@ ControlPath MakeControlPath(const Model& model, const std::vector<Eigen::Vector3
 }
 
 MotionGenerator::MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options)
-    : model_(std::move(model)), options_(options) {
-  if (!model_) throw std::invalid_argument("MotionGenerator needs a model");
+    : model_(model ? std::move(model)
+                   : throw std::invalid_argument("MotionGenerator needs a model")),
+      options_(std::move(options)),
+      window_(model_->layout()),
+      workspace_(model_->runtime()),
+      control_(model_->layout().com_size()),
+      outputs_(model_->layout().output_size()) {
   ResetStanding(Eigen::Vector3d(0, 0, 0));
 }
 
@@ -93,7 +97,7 @@ void MotionGenerator::Reset(const std::vector<RigPose>& history) {
   // A single pose is taken to be standing (gait_phase.h); a longer history
   // implies the phase of its own steps, one frame on.
   double phase = kGaitStandingPhase;
-  if (history.size() >= 2 && model_->impl().layout.phase) {
+  if (history.size() >= 2 && model_->layout().phase) {
     RigClip clip;
     clip.skeleton = model_->skeleton();
     clip.poses = history;
@@ -105,17 +109,16 @@ void MotionGenerator::Reset(const std::vector<RigPose>& history) {
 
 void MotionGenerator::Reset(const std::vector<RigPose>& history, double phase) {
   if (history.empty()) throw std::invalid_argument("Reset needs at least one pose");
-  const int h = model_->history();
-  history_.clear();
-  for (int k = 0; k < h - static_cast<int>(history.size()); ++k)
-    history_.push_back(history.front());
-  const size_t first = history.size() > static_cast<size_t>(h) ? history.size() - h : 0;
-  history_.insert(history_.end(), history.begin() + first, history.end());
-  for (const RigPose& p : history_) {
+  for (const RigPose& p : history) {
     if (!IsFinite(p)) throw std::invalid_argument("Reset: the history holds a non-finite pose");
   }
-  output_ = predicted_ = history_.back();
-  last_com_ = CenterOfMass(model_->skeleton(), history_.back());
+  const int h = model_->history();
+  window_.Clear();
+  for (int k = 0; k < h - static_cast<int>(history.size()); ++k) window_.Push(history.front());
+  const size_t first = history.size() > static_cast<size_t>(h) ? history.size() - h : 0;
+  for (size_t k = first; k < history.size(); ++k) window_.Push(history[k]);
+  output_ = predicted_ = window_.back();
+  last_com_ = CenterOfMass(model_->skeleton(), window_.back());
   foot_lock_.Reset();
   phase_ = phase;
 }
@@ -127,19 +130,17 @@ const RigPose& MotionGenerator::Step(const ControlPath& control, int frame) {
       control.com_input.size() != control.com.size()) {
     throw std::out_of_range("Step: frame " + std::to_string(frame) + " is outside the COM path");
   }
-  ModelImpl& impl = model_->impl();
-  const FeatureLayout& layout = impl.layout;
-  const BodyFrame body = BodyFrameOf(history_.back());
-  const int h = layout.history, p = layout.pose_size();
-  torch::Tensor history = torch::empty({1, h, p});
-  float* hp = history.data_ptr<float>();
-  for (int k = 0; k < h; ++k)
-    EncodePose(layout, history_[history_.size() - h + k], body, hp + k * p);
-  torch::Tensor com = torch::empty({1, layout.com_size()});
+  const FeatureLayout& layout = model_->layout();
+  const BodyFrame body = BodyFrameOf(window_.back());
+  const int p = layout.pose_size();
   EncodeControl(layout, control.com_input, control.headings.empty() ? nullptr : &control.headings,
-                frame, body, phase_, com.data_ptr<float>());
-  const torch::Tensor out = impl.Predict(history, com).contiguous();
-  const float* o = out.data_ptr<float>();
+                frame, body, phase_, control_.data());
+  if (options_.network) {
+    options_.network->Predict(window_, body, control_.data(), outputs_.data());
+  } else {
+    model_->runtime().Run(window_, body, control_.data(), outputs_.data(), &workspace_);
+  }
+  const float* o = outputs_.data();
   RigPose predicted = DecodePose(layout, o, body);
   if (layout.has_contacts()) contacts_ = {o[p], o[p + 1]};
   // The phase only runs forward, at most a tenth of a cycle a frame.
@@ -155,13 +156,12 @@ const RigPose& MotionGenerator::Step(const ControlPath& control, int frame) {
 
   if (!IsFinite(predicted) || !IsFinite(shown) || !std::isfinite(advance)) {
     ++stats_.non_finite_frames;
-    predicted = history_.back();
+    predicted = window_.back();
     shown = output_;
   } else {
     phase_ += advance;
   }
-  history_.erase(history_.begin());
-  history_.push_back(options_.constrain_history ? shown : predicted);
+  window_.Push(options_.constrain_history ? shown : predicted);
   output_ = shown;
   predicted_ = predicted;
   last_com_ = target;
@@ -187,7 +187,7 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
                                     GeneratorStats* out_stats) {
   if (!model) throw std::invalid_argument("GenerateMotion needs a model");
   const ControlPath control = MakeControlPath(*model, com_path, headings, options);
-  const FeatureLayout& layout = model->impl().layout;
+  const FeatureLayout& layout = model->layout();
   MotionGenerator generator(model, options);
   if (seed.empty()) {
     generator.ResetStanding(control.com.front(),
@@ -250,7 +250,7 @@ std::vector<RigPose> GenerateTeacherForced(std::shared_ptr<const Model> model,
   truth_clip.skeleton = model->skeleton();
   truth_clip.poses = truth;
   const std::vector<double> phase = GaitPhase(FootContacts(truth_clip));
-  std::vector<double> headings = FacingOf(truth_clip);
+  std::vector<double> headings = FacingHeadings(truth_clip);
   headings.resize(com_path.size(), headings.empty() ? 0.0 : headings.back());
   const ControlPath control = MakeControlPath(*model, com_path, headings, options);
   std::vector<RigPose> out;

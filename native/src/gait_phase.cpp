@@ -1,6 +1,9 @@
-#include "gait_phase.h"
+#include "poise/gait_phase.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "poise/kinematics.h"
 
 namespace poise {
 namespace {
@@ -109,6 +112,35 @@ std::vector<double> GaitPhaseRate(const std::vector<double>& phase) {
   for (int f = 0; f + 1 < n; ++f) rate[f] = phase[f + 1] - phase[f];
   if (n >= 2) rate[n - 1] = rate[n - 2];
   return rate;
+}
+
+namespace {
+
+constexpr double kContactHeight = 0.04;  // m above the floor
+constexpr double kContactSpeed = 0.5;    // m/s
+
+}  // namespace
+
+std::vector<std::array<float, 2>> FootContacts(const RigClip& clip) {
+  std::vector<std::array<float, 2>> contacts(clip.poses.size(), {0.f, 0.f});
+  std::vector<RigGlobalPose> g(clip.poses.size());
+  for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(clip.skeleton, clip.poses[f], &g[f]);
+  for (size_t f = 0; f < g.size(); ++f) {
+    const size_t prev = f > 0 ? f - 1 : f, next = f + 1 < g.size() ? f + 1 : f;
+    for (int side = 0; side < 2; ++side) {
+      const int foot = side == 0 ? kLeftFoot : kRightFoot;
+      bool planted = false;
+      for (FootPoint point : {FootPoint::kAnkle, FootPoint::kToe}) {
+        auto at = [&](size_t i) { return FootPointPosition(g[i], foot, point); };
+        const Eigen::Vector3d p = at(f);
+        const Eigen::Vector3d v =
+            (at(next) - at(prev)) * (RigClip::kFps / std::max<size_t>(1, next - prev));
+        if (p.z() < kContactHeight && std::hypot(v.x(), v.y()) < kContactSpeed) planted = true;
+      }
+      contacts[f][side] = planted ? 1.f : 0.f;
+    }
+  }
+  return contacts;
 }
 
 }  // namespace poise

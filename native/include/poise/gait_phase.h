@@ -23,6 +23,8 @@
 #include <array>
 #include <vector>
 
+#include "poise/rig.h"
+
 namespace poise {
 
 inline constexpr int kGaitLongGap = 36;            // frames (1.2 s)
@@ -40,5 +42,10 @@ std::vector<double> GaitPhase(const std::vector<std::array<float, 2>>& contacts)
 // How far the phase advances from each frame to the next (cycles per frame;
 // the last frame repeats the one before).
 std::vector<double> GaitPhaseRate(const std::vector<double>& phase);
+
+// Contact labels, what the phase is labelled from: a foot is planted when
+// its lowest point (ankle or toe) is within 4 cm of the floor and moves
+// slower than 0.5 m/s.
+std::vector<std::array<float, 2>> FootContacts(const RigClip& clip);
 
 }  // namespace poise

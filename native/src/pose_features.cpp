@@ -1,4 +1,4 @@
-#include "pose_features.h"
+#include "poise/pose_features.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -181,6 +181,40 @@ void EncodeControl(const FeatureLayout& layout, const std::vector<Eigen::Vector3
     out[layout.phase_index()] = static_cast<float>(std::sin(2 * M_PI * phase));
     out[layout.phase_index() + 1] = static_cast<float>(std::cos(2 * M_PI * phase));
   }
+}
+
+void EncodeFrameDependent(const FeatureLayout& layout, const Eigen::Vector3d& root_world,
+                          const Eigen::Quaterniond& hips_world, const BodyFrame& frame,
+                          float* out) {
+  const Eigen::Vector3d root = frame.ToBody(root_world);
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(frame.yaw, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond hips = yaw.conjugate() * hips_world;
+  if (layout.preset == Preset::kPaper) {
+    ToAxisAngle(hips, out);
+    for (int k = 0; k < 3; ++k) out[3 + k] = static_cast<float>(root[k]);
+  } else {
+    for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(root[k]);
+    ToSixD(hips.toRotationMatrix(), out + 3);
+  }
+}
+
+void FeaturesInFrame(const FeatureLayout& layout, const float* world_features,
+                     const Eigen::Vector3d& root_world, const Eigen::Quaterniond& hips_world,
+                     const BodyFrame& frame, float* out) {
+  std::copy_n(world_features, layout.pose_size(), out);
+  float dependent[kMaxFrameDependentChannels];
+  EncodeFrameDependent(layout, root_world, hips_world, frame, dependent);
+  const std::vector<int>& channels = FrameDependentChannels(layout);
+  for (size_t i = 0; i < channels.size(); ++i) out[channels[i]] = dependent[i];
+}
+
+}  // namespace poise
+
+namespace poise {
+
+const std::vector<int>& FrameDependentChannels(const FeatureLayout& layout) {
+  static const std::vector<int> paper{0, 1, 2, 45, 46, 47}, poise{0, 1, 2, 3, 4, 5, 6, 7, 8};
+  return layout.preset == Preset::kPaper ? paper : poise;
 }
 
 }  // namespace poise

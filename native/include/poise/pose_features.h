@@ -84,6 +84,25 @@ RigPose DecodePose(const FeatureLayout& layout, const float* features, const Bod
 void ToSixD(const Eigen::Matrix3d& m, float* out);
 Eigen::Matrix3d FromSixD(const float* six);
 
+// Pose features stored in the identity frame (as EncodePose writes them with
+// BodyFrame{}) re-expressed in `frame`: only the root and the Hips depend on
+// the frame (FrameDependentChannels), so they are patched. Writes pose_size()
+// values. The same numbers as EncodePose(layout, pose, frame) (tested).
+void FeaturesInFrame(const FeatureLayout& layout, const float* world_features,
+                     const Eigen::Vector3d& root_world, const Eigen::Quaterniond& hips_world,
+                     const BodyFrame& frame, float* out);
+
+// The pose-feature channels that depend on the body frame, ascending: paper
+// 0-2 (Hips axis-angle) and 45-47 (root); poise 0-8 (root, Hips 6D). All
+// others are local joint rotations, the same in every frame.
+const std::vector<int>& FrameDependentChannels(const FeatureLayout& layout);
+
+// The frame-dependent channels of a pose whose root and Hips are given in the
+// world, in `frame`: out[FrameDependentChannels(layout).size()], in that order.
+inline constexpr int kMaxFrameDependentChannels = 9;
+void EncodeFrameDependent(const FeatureLayout& layout, const Eigen::Vector3d& root_world,
+                          const Eigen::Quaterniond& hips_world, const BodyFrame& frame, float* out);
+
 // COM inputs for frame t of `com_path` (indices clamped to the path): the
 // first 3 * com_offsets.size() control values.
 void EncodeCom(const FeatureLayout& layout, const std::vector<Eigen::Vector3d>& com_path, int t,

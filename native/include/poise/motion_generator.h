@@ -27,7 +27,9 @@
 
 #include "poise/com_constraint.h"
 #include "poise/foot_lock.h"
+#include "poise/history_window.h"
 #include "poise/model.h"
+#include "poise/network_runtime.h"
 #include "poise/rig.h"
 
 namespace poise {
@@ -38,7 +40,21 @@ enum class FacingMode {
   kTravel,   // the direction of travel of the COM path, held while it stands
 };
 
+// What generation asks of a network: the raw outputs [O] for the window (full)
+// seen from `frame`, given the raw control inputs [C]. By default the
+// model's torch-free runtime (network_runtime.h) runs it; tests and `poise
+// bench` pass LibTorch's (poise_learn torch_reference.h) to compare.
+class PoseNetworkBackend {
+ public:
+  virtual ~PoseNetworkBackend() = default;
+  virtual void Predict(const HistoryWindow& window, const BodyFrame& frame, const float* control,
+                       float* out) = 0;
+};
+
 struct GeneratorOptions {
+  // The network's evaluator; null: the model's own torch-free runtime, with a
+  // workspace per generator (what the bake, the CLI and the evaluation use).
+  std::shared_ptr<PoseNetworkBackend> network;
   // Largest COM speed accepted, m/s; faster jumps are clamped (direction kept).
   double max_com_speed = 8.0;
   // Pin a foot where it lands while the model says it is in contact and it is
@@ -155,7 +171,7 @@ class MotionGenerator {
   const Eigen::Vector3d& com() const { return last_com_; }
   // What the network reads: its own last H predictions (see
   // GeneratorOptions::constrain_history), or the poses given to Reset().
-  const std::vector<RigPose>& history() const { return history_; }
+  const HistoryWindow& history() const { return window_; }
   const GeneratorStats& stats() const { return stats_; }
   const Model& model() const { return *model_; }
   // Contact probability of the left and right foot at the last step (0 when
@@ -165,7 +181,9 @@ class MotionGenerator {
  private:
   std::shared_ptr<const Model> model_;
   GeneratorOptions options_;
-  std::vector<RigPose> history_;
+  HistoryWindow window_;
+  NetworkWorkspace workspace_;
+  std::vector<float> control_, outputs_;  // one step's network inputs and outputs, raw
   RigPose output_, predicted_;
   double phase_ = 0;
   Eigen::Vector3d last_com_{0, 0, 0};  // the COM the last step followed (or Reset's pose's)

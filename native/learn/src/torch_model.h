@@ -1,13 +1,17 @@
-// The inside of a Model (private to poise_learn): network, feature layout,
-// normalisation and rig.
+// A model as training holds it (private to poise_learn): the LibTorch
+// network and its normalisation as tensors, with the rest of the model.
+// ToModel() makes the torch-free Model that is saved and run; FromModel()
+// the LibTorch network of a Model, the reference the fast runtime is
+// compared with (torch_reference.h).
 #pragma once
 
 #include <torch/torch.h>
 
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "poise/model.h"
-#include "pose_features.h"
+#include "poise/pose_features.h"
 #include "pose_network.h"
 
 namespace poise {
@@ -19,16 +23,18 @@ struct Normalisation {
   torch::Tensor out_mean, out_std;    // [output_size]
 };
 
-class ModelImpl {
+class TorchModel {
  public:
-  ModelImpl(const FeatureLayout& layout, const PoseNetworkOptions& options);
+  TorchModel(const FeatureLayout& layout, const PoseNetworkOptions& options);
 
   // Raw (un-normalised) features in, raw outputs out. history [B, H, P],
   // com [B, C] -> [B, O]. Inference mode, no gradients.
   torch::Tensor Predict(const torch::Tensor& history, const torch::Tensor& com);
 
-  // Wraps a trained ModelImpl into a Model.
-  static std::shared_ptr<Model> MakeModel(std::unique_ptr<ModelImpl> impl);
+  // The torch-free model of these weights (copied).
+  std::shared_ptr<Model> ToModel() const;
+  // The LibTorch network of a model (weights copied), in eval mode.
+  static std::unique_ptr<TorchModel> FromModel(const Model& model);
 
   FeatureLayout layout;
   PoseNetworkOptions network_options;
