@@ -39,7 +39,7 @@ if(POISE_WITH_TESTS)
 endif()
 
 add_subdirectory(native)
-if(POISE_WITH_PYTHON AND POISE_WITH_TORCH)
+if(POISE_WITH_PYTHON)
   add_subdirectory(addon)
 endif()
 if(POISE_WITH_TESTS)

@@ -32,7 +32,9 @@ message(STATUS "Poise: _poise for Python ${POISE_PY_VERSION} (${Python_EXECUTABL
                "suffix ${POISE_EXT_SUFFIX}")
 
 pybind11_add_module(_poise ${POISE_REPO_DIR}/native/python/module.cpp)
-target_link_libraries(_poise PRIVATE poise_core poise_learn)
+# The core only: the module runs the torch-free network runtime and never
+# links LibTorch (blend_tests/test_module_deps.py reads its dependencies).
+target_link_libraries(_poise PRIVATE poise_core)
 target_compile_definitions(_poise PRIVATE
   POISE_VERSION="${PROJECT_VERSION}"
   POISE_EXT_SUFFIX="${POISE_EXT_SUFFIX}")

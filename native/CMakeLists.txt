@@ -55,6 +55,7 @@ if(POISE_WITH_TORCH)
     cli/command_generate.cpp
     cli/command_eval.cpp
     cli/command_reference.cpp
+    cli/command_bench.cpp
     cli/gait_track.cpp
     cli/default_model.cpp
     cli/com_csv.cpp

@@ -26,6 +26,7 @@ void AddTrainCommand(CLI::App& root, std::vector<Command>* commands);
 void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands);
 void AddEvalCommand(CLI::App& root, std::vector<Command>* commands);
 void AddReferenceCommand(CLI::App& root, std::vector<Command>* commands);
+void AddBenchCommand(CLI::App& root, std::vector<Command>* commands);
 #endif
 
 // Options every command that reads a source clip shares.

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   AddGenerateCommand(app, &commands);
   AddEvalCommand(app, &commands);
   AddReferenceCommand(app, &commands);
+  AddBenchCommand(app, &commands);
 #endif
   try {
     app.parse(argc, argv);

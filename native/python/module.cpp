@@ -25,7 +25,6 @@
 #include "poise/bvh.h"
 #include "poise/center_of_mass.h"
 #include "poise/com_constraint.h"
-#include "poise/gait_evaluation.h"
 #include "poise/gait_metrics.h"
 #include "poise/joint_map.h"
 #include "poise/kinematics.h"

@@ -129,4 +129,16 @@ GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>
   return m;
 }
 
+double MovingSpeed(const std::vector<Eigen::Vector3d>& com) {
+  double sum = 0;
+  int count = 0;
+  for (size_t f = 1; f + 1 < com.size(); ++f) {
+    const double speed = (com[f + 1] - com[f - 1]).head<2>().norm() * RigClip::kFps / 2;
+    if (speed <= GaitMeasures::kMovingSpeed) continue;
+    sum += speed;
+    ++count;
+  }
+  return count ? sum / count : 0;
+}
+
 }  // namespace poise

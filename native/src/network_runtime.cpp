@@ -256,6 +256,8 @@ void PoseNetworkRuntime::Run(const HistoryWindow& window, const BodyFrame& frame
   RunTrunk(control, out, ws);
 }
 
+const char* PoseNetworkRuntime::Instructions() { return SlidingProductInstructions(); }
+
 int64_t PoseNetworkRuntime::MultiplyAddsFull() const {
   const NetworkShape& s = shape_;
   const int64_t k = s.kernel, c0 = s.channels[0], c1 = s.channels[1], c2 = s.channels[2];

@@ -29,6 +29,8 @@ poise_core_test(path_filter_test path_filter_test.cpp)
 target_compile_definitions(path_filter_test PRIVATE
   POISE_SOURCE_PATHS="${PROJECT_SOURCE_DIR}/native/paths")
 poise_core_test(fixtures_test fixtures_test.cpp)
+poise_core_test(network_kernels_test network_kernels_test.cpp)
+poise_core_test(history_window_test history_window_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
 
 add_test(NAME cli_exit_codes

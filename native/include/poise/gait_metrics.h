@@ -57,4 +57,8 @@ std::vector<std::array<bool, 2>> GaitContacts(const RigClip& clip, double floor 
 GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>* com = nullptr,
                          double floor = 0);
 
+// Mean horizontal speed (m/s) of a COM path over the frames where it moves
+// faster than GaitMeasures::kMovingSpeed (0 when it never does).
+double MovingSpeed(const std::vector<Eigen::Vector3d>& com);
+
 }  // namespace poise

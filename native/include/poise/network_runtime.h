@@ -77,6 +77,9 @@ class PoseNetworkRuntime {
   // once the cache is warm (one new pose).
   int64_t MultiplyAddsFull() const;
   int64_t MultiplyAddsIncremental() const;
+  // The instruction set the kernels run with on this CPU ("AVX-512",
+  // "AVX2+FMA", "x86-64 (SSE2)").
+  static const char* Instructions();
 
  private:
   void Validate(const NetworkWorkspace& workspace) const;

@@ -159,18 +159,6 @@ GaitReference LoadGaitReference(const std::string& path) {
   }
 }
 
-double MovingSpeed(const std::vector<Eigen::Vector3d>& com) {
-  double sum = 0;
-  int count = 0;
-  for (size_t f = 1; f + 1 < com.size(); ++f) {
-    const double speed = (com[f + 1] - com[f - 1]).head<2>().norm() * RigClip::kFps / 2;
-    if (speed <= GaitMeasures::kMovingSpeed) continue;
-    sum += speed;
-    ++count;
-  }
-  return count ? sum / count : 0;
-}
-
 std::vector<GaitCheck> GaitBars(const std::string& kind, const GaitMeasures& g, double moving_speed,
                                 const GaitReference& reference) {
   std::vector<GaitCheck> checks;

@@ -62,9 +62,7 @@ struct GaitCheck {
 std::vector<GaitCheck> GaitBars(const std::string& kind, const GaitMeasures& gait,
                                 double moving_speed, const GaitReference& reference);
 
-// Mean horizontal speed (m/s) over the frames where the path moves faster
-// than GaitMeasures::kMovingSpeed (0 when it never does).
-double MovingSpeed(const std::vector<Eigen::Vector3d>& com);
+// MovingSpeed (the speed the bars are judged at) is in gait_metrics.h.
 
 struct PathScore {
   std::string name, kind, method;
