@@ -1,13 +1,22 @@
-"""Benchmark (not a test): bake 3000 frames (100 s at 30 fps) and print the time.
+"""Benchmark (not a test): a full headless bake, generation plus writing the
+action, of a keyed path of --frames frames at 30 fps (default 3000), and the
+time, the time per frame and the peak memory of the Blender process.
 
-    blender -b --factory-startup --python blend_tests/bench_bake.py -- [--model PATH]
+    blender -b --factory-startup --python blend_tests/bench_bake.py -- --frames 10000
+
+Issue 11's bar: a 10,000-frame bake in at most 1.5 s (the "in bake" figure:
+the operator's own timing of generation and writing; the wall time adds
+Blender's undo push).
 """
 
+import math
 import os
+import resource
 import sys
 import time
 
 import bpy
+import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 import poise_test_support as support  # noqa: E402
@@ -15,19 +24,50 @@ import poise_test_support as support  # noqa: E402
 sys.path.insert(0, os.path.join(support.REPO, "scripts"))
 import demo_scene  # noqa: E402
 
-FRAMES = 3000
+
+# The path `poise bench` generates: walks at 0.8-1.6 m/s, turns, stops and
+# crouches, a key every 4 s (what an animator keys, at the speeds the model
+# walks; the demo path runs for most of a long bake).
+SPEEDS = (1.2, 1.6, 0.0, 0.8, 1.3, 0.0)
+
+
+def key_wander(empty, first_frame, frames):
+    start = np.array(empty.location)
+    at, heading, keys = start.copy(), 0.0, [(0.0, start.copy())]
+    i = 0
+    while keys[-1][0] < frames / 30.0 + 4.0:
+        heading += 0.7 * ((i % 3) - 1)
+        at = at + np.array([math.sin(heading), -math.cos(heading), 0.0]) * SPEEDS[i % 6] * 4.0
+        at[2] = start[2] - (0.15 if i % 5 == 3 else 0.0)
+        keys.append((keys[-1][0] + 4.0, at.copy()))
+        i += 1
+    action = empty.animation_data.action
+    for fc in list(action.fcurves):
+        action.fcurves.remove(fc)
+    for axis in range(3):
+        fc = action.fcurves.new("location", index=axis, action_group="Object Transforms")
+        fc.keyframe_points.add(len(keys))
+        co = np.empty(2 * len(keys))
+        co[0::2] = [first_frame + t * 30.0 for t, _ in keys]
+        co[1::2] = [p[axis] for _, p in keys]
+        fc.keyframe_points.foreach_set("co", co)
+        fc.update()
 
 
 def main():
-    args = support.parse_args()
+    def frames_option(parser):
+        parser.add_argument("--frames", type=int, default=3000)
+    args = support.parse_args(frames_option)
+    frames = args.frames
     support.enable_addon(args)
     support.require_native(args)
     support.require_model(args)
     context = bpy.context
-    armature, empty = demo_scene.build(context, fps=30, duration=(FRAMES - 1) / 30.0,
+    armature, empty = demo_scene.build(context, fps=30, duration=(frames - 1) / 30.0,
                                        model_path=args.model)
+    key_wander(empty, context.scene.frame_start, frames)
     scene = context.scene
-    support.check(scene.frame_end - scene.frame_start + 1 == FRAMES, "scene has %d frames"
+    support.check(scene.frame_end - scene.frame_start + 1 == frames, "scene has %d frames"
                   % (scene.frame_end - scene.frame_start + 1))
     context.view_layer.objects.active = empty
     t0 = time.perf_counter()
@@ -35,10 +75,12 @@ def main():
     wall = time.perf_counter() - t0
     support.check(result == {'FINISHED'}, "bake returned %r" % result)
     stats = armature.poise
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print("BENCH bake %d frames: %.2f s wall (operator incl. undo push), %.2f s in bake, "
-          "%.2f ms/frame; COM error mean %.2f cm, max %.2f cm; foot skating %.1f cm/s"
-          % (FRAMES, wall, stats.bake_seconds, 1000 * stats.bake_seconds / FRAMES,
-             stats.com_error_mean_cm, stats.com_error_max_cm, stats.foot_skate_cm_s))
+          "%.3f ms/frame; COM error mean %.2f cm, max %.2f cm; foot skating %.1f cm/s; "
+          "Blender peak memory %.0f MB"
+          % (frames, wall, stats.bake_seconds, 1000 * stats.bake_seconds / frames,
+             stats.com_error_mean_cm, stats.com_error_max_cm, stats.foot_skate_cm_s, peak_mb))
 
 
 main()
