@@ -31,6 +31,7 @@ poise_blend_test(blend_operator_errors test_operator_errors.py)
 poise_blend_test(blend_bake_scene test_bake_scene.py)
 poise_blend_test(blend_import_extract test_import_extract.py)
 poise_blend_test(blend_facing test_facing.py)
+poise_blend_test(blend_bake_cancel test_bake_cancel.py)
 if(TARGET addon_zip)
   # Installs into a scratch user scripts folder, never the user's own.
   set(_scripts ${CMAKE_CURRENT_BINARY_DIR}/user_scripts)
@@ -46,4 +47,18 @@ if(TARGET addon_zip)
   add_test(NAME addon_zip_pack
     COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target addon_zip)
   set_tests_properties(addon_zip_pack PROPERTIES FIXTURES_SETUP poise_fresh_zip)
+endif()
+
+# Esc in a real window: Blender under a virtual X server with simulated
+# events. Needs xvfb-run (Debian package xvfb); skipped without it.
+find_program(POISE_XVFB_RUN xvfb-run)
+if(POISE_XVFB_RUN)
+  add_test(NAME blend_window_bake_esc
+    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1024x700x24"
+            ${POISE_BLENDER} --factory-startup --enable-event-simulate
+            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_bake_esc.py -- ${_args})
+  set_tests_properties(blend_window_bake_esc PROPERTIES LABELS blend TIMEOUT 300
+                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+else()
+  message(STATUS "xvfb-run not found: the windowed Esc test is not registered (apt install xvfb)")
 endif()

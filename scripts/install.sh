@@ -13,6 +13,7 @@ packages=(
   cmake ninja-build g++ clang libclang-rt-14-dev clang-format
   libtorch-dev pybind11-dev libeigen3-dev python3-dev python3-numpy
   libgtest-dev nlohmann-json3-dev libcli11-dev blender python3-pycodestyle
+  xvfb xauth  # the windowed Blender test (Esc cancels a bake)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -199,6 +199,40 @@ def _seed_from_action(armature, rest, scene, start, history):
     return rest.from_pose_bones(location, basis)
 
 
+class BakeCancelled(PoiseError):
+    """The user cancelled a bake (Esc); the scene is unchanged."""
+
+
+class BakeJob:
+    """A bake read from the scene (prepare_bake), generated (generate: no bpy,
+    so it may run on another thread while Blender's UI stays responsive), then
+    written into the scene (finish_bake)."""
+
+    def __init__(self, **fields):
+        self.__dict__.update(fields)
+        self.done, self.result = 0, None
+
+    def generate(self, cancelled=None, progress=None):
+        """Runs the generator. cancelled() -> True stops it (BakeCancelled);
+        progress(done, total) is told of progress at 30 fps samples."""
+        def callback(done, total):
+            self.done = done
+            if progress is not None:
+                progress(done, total)
+            return not (cancelled is not None and cancelled())
+        try:
+            self.result = _native().generate(
+                self.model, self.com30, self.seed_root, self.seed_rot, progress=callback,
+                foot_locking=self.foot_locking, headings=self.headings)
+        except RuntimeError as e:
+            if str(e) == "cancelled":
+                raise BakeCancelled("Bake cancelled; the scene is unchanged") from e
+            raise PoiseError("Generation failed: %s" % e) from e
+        except ValueError as e:
+            raise PoiseError("Generation failed: %s" % e) from e
+        return self.result
+
+
 def bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,
          frame_end=None, foot_locking=False, report=print_report):
     """Bakes the COM empty's path into a new action on the armature.
@@ -206,6 +240,21 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     armature: the rig (default: from the active armature or COM empty).
     frame_start/frame_end: inclusive scene frames (default: the scene range).
     Returns a dict of what happened (also stored on armature.poise)."""
+    job = prepare_bake(context, armature, model_path, start_pose, frame_start, frame_end,
+                       foot_locking, report)
+    wm = context.window_manager
+    wm.progress_begin(0, job.count30)
+    try:
+        job.generate(progress=lambda done, total: wm.progress_update(done))
+    finally:
+        wm.progress_end()
+    return finish_bake(context, job, report)
+
+
+def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,
+                 frame_end=None, foot_locking=False, report=print_report):
+    """Reads and checks everything a bake needs from the scene (raises
+    PoiseError saying what is wrong); changes nothing. Returns a BakeJob."""
     t0 = time.perf_counter()
     scene = context.scene
     if armature is None:
@@ -256,23 +305,29 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     if start_pose == 'CURRENT':
         seed_root, seed_rot = _seed_from_action(armature, rest, scene, start, model.history)
 
-    wm = context.window_manager
-    wm.progress_begin(0, count30)
-    try:
-        result = module.generate(model, com30, seed_root, seed_rot,
-                                 progress=lambda done, total: wm.progress_update(done),
-                                 foot_locking=foot_locking, headings=headings)
-    except (ValueError, RuntimeError) as e:
-        raise PoiseError("Generation failed: %s" % e) from e
-    finally:
-        wm.progress_end()
+    return BakeJob(t0=t0, armature=armature, empty=empty, rest=rest, model=model, fps=fps,
+                   start=start, end=end, count=count, count30=count30, matrix=matrix,
+                   com30=com30, headings=headings, seed_root=seed_root, seed_rot=seed_rot,
+                   foot_locking=foot_locking)
 
+
+def finish_bake(context, job, report=print_report):
+    """Writes a generated BakeJob into the scene: the new action, its contact
+    F-curves and the figures on armature.poise. Returns a dict of what happened."""
+    if job.result is None:
+        raise PoiseError("The bake has not been generated")
+    module = _native()
+    scene = context.scene
+    armature, empty, rest, model, result = (job.armature, job.empty, job.rest, job.model,
+                                            job.result)
+    t0, fps, start, end, count, count30, matrix, headings = (
+        job.t0, job.fps, job.start, job.end, job.count, job.count30, job.matrix, job.headings)
     frames = np.arange(start, end + 1, dtype=float)
     if count30 == count and abs(fps - RIG_FPS) < 1e-9:
         root, rotations = result["root"], result["rotations"]
     else:
-        root, rotations = rig_math.resample(result["root"], result["rotations"],
-                                            (frames - start) * RIG_FPS / fps)
+        root, rotations = module.resample(result["root"], result["rotations"],
+                                          (frames - start) * RIG_FPS / fps)
         # Interpolating between the 30 fps poses can dip a planted foot into
         # the floor: lift it back (the generator's floor is the armature's
         # z = 0).
@@ -502,7 +557,7 @@ def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene
     frames = start + np.arange(count, dtype=float)
     root, rotations = clip["root"], clip["rotations"]
     if count != count30 or abs(fps - RIG_FPS) > 1e-9:
-        root, rotations = rig_math.resample(root, rotations, (frames - start) * RIG_FPS / fps)
+        root, rotations = module.resample(root, rotations, (frames - start) * RIG_FPS / fps)
     name = bpy.path.display_name_from_filepath(filepath) or "PoiseBVH"
     armature = rig_armature.create_armature(context, name, clip["rest_offsets"],
                                             clip["end_offsets"])

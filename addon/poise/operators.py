@@ -1,11 +1,13 @@
 """Operators: thin wrappers that turn core's PoiseError into reports."""
 
+import threading
+
 import bpy
-from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
 from . import core
-from .properties import START_POSES
+from .properties import BAKE_SETTINGS, BakeSettings
 from .rig_armature import PoiseError
 
 
@@ -45,21 +47,13 @@ class POISE_OT_add_com_rig(bpy.types.Operator):
         return _run(self, core.add_com_rig, context, model_path=self.model_path)
 
 
-class POISE_OT_bake(bpy.types.Operator):
-    """Generate the armature's motion from its COM empty's path into a new action"""
+class POISE_OT_bake(BakeSettings, bpy.types.Operator):
+    """Generate the armature's motion from its COM empty's path into a new action.
+    From the UI the bake runs while Blender stays responsive: Esc cancels it and
+    leaves the scene unchanged"""
     bl_idname = "poise.bake"
     bl_label = "Bake"
     bl_options = {'REGISTER', 'UNDO'}
-
-    model_path: StringProperty(name="Model", subtype='FILE_PATH',
-                               description="Model file; empty: the shipped one")
-    start_pose: EnumProperty(name="Start pose", items=START_POSES, default='STANDING')
-    use_scene_range: BoolProperty(name="Scene range", default=True)
-    frame_start: IntProperty(name="Start", default=1, min=0)
-    frame_end: IntProperty(name="End", default=250, min=0)
-    foot_locking: BoolProperty(
-        name="Foot locking (experimental)", default=False,
-        description="Pin planted feet with leg IK; measured to add jitter so far")
 
     @classmethod
     def poll(cls, context):
@@ -71,13 +65,83 @@ class POISE_OT_bake(bpy.types.Operator):
             return False
         return True
 
-    def execute(self, context):
+    def settings(self, context):
+        """Each bake setting: the caller's where it set one, else the scene's."""
+        scene = context.scene.poise
+        return {name: getattr(self, name) if self.properties.is_property_set(name)
+                else getattr(scene, name) for name in BAKE_SETTINGS}
+
+    def _arguments(self, context):
+        s = self.settings(context)
         start = end = None
-        if not self.use_scene_range:
-            start, end = self.frame_start, self.frame_end
-        return _run(self, core.bake, context, model_path=self.model_path,
-                    start_pose=self.start_pose, frame_start=start, frame_end=end,
-                    foot_locking=self.foot_locking)
+        if not s["use_scene_range"]:
+            start, end = s["frame_start"], s["frame_end"]
+        return dict(model_path=s["model_path"], start_pose=s["start_pose"], frame_start=start,
+                    frame_end=end, foot_locking=s["foot_locking"])
+
+    def execute(self, context):
+        return _run(self, core.bake, context, **self._arguments(context))
+
+    # From the UI: generate on a worker thread (the native generator runs
+    # without the GIL), poll it on a timer, Esc sets the cancel flag.
+    def invoke(self, context, _event):
+        if context.window is None:
+            return self.execute(context)
+
+        def report(level, message):
+            self.report({level}, message)
+        try:
+            self._job = core.prepare_bake(context, report=report, **self._arguments(context))
+        except core.PoiseError as e:
+            self.report({'ERROR'}, str(e))
+            return {'CANCELLED'}
+        self._cancel, self._error = False, None
+        self._thread = threading.Thread(target=self._generate, daemon=True)
+        wm = context.window_manager
+        wm.progress_begin(0, self._job.count30)
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        self._thread.start()
+        return {'RUNNING_MODAL'}
+
+    def _generate(self):
+        try:
+            self._job.generate(cancelled=lambda: self._cancel)
+        except core.PoiseError as e:
+            self._error = e
+
+    def modal(self, context, event):
+        if event.type == 'ESC' and event.value == 'PRESS':
+            self._cancel = True
+        if event.type != 'TIMER' and not self._cancel:
+            return {'PASS_THROUGH'}
+        wm = context.window_manager
+        wm.progress_update(self._job.done)
+        context.workspace.status_text_set(
+            "Poise: baking, %d of %d frames at 30 fps (Esc cancels)"
+            % (self._job.done, self._job.count30))
+        if self._thread.is_alive():
+            return {'RUNNING_MODAL'}
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        context.workspace.status_text_set(None)
+        if self._error is not None:
+            self.report({'WARNING'} if isinstance(self._error, core.BakeCancelled)
+                        else {'ERROR'}, str(self._error))
+            return {'CANCELLED'}
+
+        def report(level, message):
+            self.report({level}, message)
+        try:
+            core.finish_bake(context, self._job, report=report)
+        except core.PoiseError as e:
+            self.report({'ERROR'}, str(e))
+            return {'CANCELLED'}
+        except ReferenceError:
+            self.report({'ERROR'}, "The rig or its COM empty was deleted during the bake; "
+                        "nothing was written")
+            return {'CANCELLED'}
+        return {'FINISHED'}
 
 
 class POISE_OT_extract_com(bpy.types.Operator):

@@ -43,13 +43,8 @@ class POISE_PT_main(bpy.types.Panel):
             row = box.row(align=True)
             row.prop(settings, "frame_start")
             row.prop(settings, "frame_end")
-        op = box.operator("poise.bake", icon='RENDER_ANIMATION')
-        op.model_path = settings.model_path
-        op.start_pose = settings.start_pose
-        op.foot_locking = settings.foot_locking
-        op.use_scene_range = settings.use_scene_range
-        op.frame_start = settings.frame_start
-        op.frame_end = settings.frame_end
+        # The operator takes the settings above from the scene (properties.BakeSettings).
+        box.operator("poise.bake", icon='RENDER_ANIMATION')
 
         if armature is not None and armature.poise.has_bake:
             stats = armature.poise

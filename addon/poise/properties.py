@@ -49,7 +49,10 @@ class PoiseObjectSettings(bpy.types.PropertyGroup):
     bake_action: StringProperty(name="Action")
 
 
-class PoiseSceneSettings(bpy.types.PropertyGroup):
+class BakeSettings:
+    """The bake's settings, defined once. The scene keeps them (Scene.poise, what
+    the panel edits); the Bake operator has the same properties and takes each
+    one a caller does not set from the scene's (operators.POISE_OT_bake)."""
     model_path: StringProperty(
         name="Model", subtype='FILE_PATH',
         description="Model file (.pmdl); empty: the model shipped with the add-on")
@@ -61,6 +64,14 @@ class PoiseSceneSettings(bpy.types.PropertyGroup):
     foot_locking: BoolProperty(name="Foot locking (experimental)", default=False,
                                description="Pin planted feet with leg IK (models that predict "
                                "contacts); measured to add jitter so far, see docs/results.md")
+
+
+BAKE_SETTINGS = ("model_path", "start_pose", "use_scene_range", "frame_start", "frame_end",
+                 "foot_locking")
+
+
+class PoiseSceneSettings(BakeSettings, bpy.types.PropertyGroup):
+    pass
 
 
 _CLASSES = (PoiseObjectSettings, PoiseSceneSettings)

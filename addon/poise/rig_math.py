@@ -104,40 +104,8 @@ def make_continuous(q):
     return q
 
 
-def slerp(a, b, t):
-    """Slerp between quaternion arrays a and b (..., 4) by t (broadcast to ...)."""
-    a = np.asarray(a, dtype=float)
-    b = np.array(b, dtype=float)
-    t = np.asarray(t, dtype=float)[..., None]
-    dot = np.sum(a * b, axis=-1, keepdims=True)
-    b = np.where(dot < 0.0, -b, b)
-    dot = np.abs(dot)
-    theta = np.arccos(np.clip(dot, -1.0, 1.0))
-    sin = np.sin(theta)
-    small = sin < 1e-6
-    safe = np.where(small, 1.0, sin)
-    wa = np.where(small, 1.0 - t, np.sin((1.0 - t) * theta) / safe)
-    wb = np.where(small, t, np.sin(t * theta) / safe)
-    return qnormalize(wa * a + wb * b)
-
-
 def frame_count_at(fps_from, count, fps_to):
     """Samples at fps_to that cover `count` samples at fps_from (the last one
     may lie up to one sample past the end)."""
     duration = (count - 1) / fps_from
     return int(math.ceil(duration * fps_to - 1e-6)) + 1
-
-
-def resample(root, rotations, times_in_samples):
-    """Root (N, 3) linearly and rotations (N, 15, 4) by slerp at fractional
-    sample indices (clamped to the clip)."""
-    root = np.asarray(root, dtype=float)
-    rotations = np.asarray(rotations, dtype=float)
-    x = np.clip(np.asarray(times_in_samples, dtype=float), 0.0, len(root) - 1)
-    i0 = np.minimum(np.floor(x).astype(int), len(root) - 1)
-    i1 = np.minimum(i0 + 1, len(root) - 1)
-    t = x - i0
-    out_root = root[i0] * (1.0 - t)[:, None] + root[i1] * t[:, None]
-    t_rot = np.broadcast_to(t[:, None], (len(x), rotations.shape[1]))
-    out_rot = slerp(rotations[i0], rotations[i1], t_rot)
-    return out_root, out_rot

@@ -31,6 +31,7 @@
 #include "poise/model.h"
 #include "poise/motion_generator.h"
 #include "poise/path_filter.h"
+#include "poise/resample.h"
 #include "poise/retarget.h"
 #include "poise/rig.h"
 #include "poise/units.h"
@@ -479,6 +480,18 @@ PYBIND11_MODULE(_poise, m) {
       py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
       "The facing per frame (N,): the Hips heading, radians about Z (0 facing -Y), smoothed\n"
       "over about 0.5 s at 30 fps, unwrapped (what the model learned as facing).");
+  m.def(
+      "resample",
+      [](const Array& root, const Array& rotations, const Array& times) {
+        const std::vector<RigPose> poses = PosesFromArrays(root, rotations, "root", "rotations");
+        if (times.ndim() != 1) throw std::invalid_argument("times must be a 1-D array");
+        const std::vector<double> at(times.data(), times.data() + times.size());
+        auto [out_root, out_rotations] = PosesToArrays(SamplePosesAt(poses, at));
+        return py::make_tuple(out_root, out_rotations);
+      },
+      py::arg("root"), py::arg("rotations"), py::arg("times_in_samples"),
+      "(root (M, 3), rotations (M, 15, 4)) at fractional sample indices (M,) of the poses\n"
+      "(clamped to the clip): the root linearly, rotations by slerp (resample.h).");
   m.def("import_bvh", &ImportBvh, py::arg("path"), py::arg("source_units") = py::none(),
         py::arg("map_path") = py::none(),
         "Reads a BVH onto the rig (retargeted, 30 fps). Returns dict(root, rotations,\n"

@@ -1,6 +1,9 @@
 #include "poise/resample.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace poise {
 
@@ -29,6 +32,25 @@ std::vector<RigPose> ResamplePoses(const std::vector<RigPose>& poses, double fro
     const double t = u - i;
     out.push_back(i + 1 < static_cast<int>(poses.size())
                       ? InterpolatePose(poses[i], poses[i + 1], t)
+                      : poses[i]);
+  }
+  return out;
+}
+
+std::vector<RigPose> SamplePosesAt(const std::vector<RigPose>& poses,
+                                   const std::vector<double>& times) {
+  if (poses.empty()) throw std::invalid_argument("there are no poses to sample");
+  const double last = static_cast<double>(poses.size() - 1);
+  std::vector<RigPose> out;
+  out.reserve(times.size());
+  for (size_t k = 0; k < times.size(); ++k) {
+    if (!std::isfinite(times[k])) {
+      throw std::invalid_argument("sample time " + std::to_string(k) + " is not a finite number");
+    }
+    const double u = std::clamp(times[k], 0.0, last);
+    const int i = static_cast<int>(std::floor(u));
+    out.push_back(i + 1 < static_cast<int>(poses.size())
+                      ? InterpolatePose(poses[i], poses[i + 1], u - i)
                       : poses[i]);
   }
   return out;

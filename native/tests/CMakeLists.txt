@@ -31,6 +31,7 @@ target_compile_definitions(path_filter_test PRIVATE
 poise_core_test(fixtures_test fixtures_test.cpp)
 poise_core_test(network_kernels_test network_kernels_test.cpp)
 poise_core_test(history_window_test history_window_test.cpp)
+poise_core_test(resample_test resample_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
 
 add_test(NAME cli_exit_codes

@@ -13,6 +13,12 @@ namespace poise {
 std::vector<RigPose> ResamplePoses(const std::vector<RigPose>& poses, double from_fps,
                                    double to_fps);
 
+// The poses at fractional sample indices `times` of `poses` (clamped to
+// [0, n - 1]): the root linearly, rotations by slerp. Throws
+// std::invalid_argument when `poses` is empty or a time is not finite.
+std::vector<RigPose> SamplePosesAt(const std::vector<RigPose>& poses,
+                                   const std::vector<double>& times);
+
 // The pose a fraction `t` in [0, 1] of the way from `a` to `b`.
 RigPose InterpolatePose(const RigPose& a, const RigPose& b, double t);
 

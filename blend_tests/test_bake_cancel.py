@@ -1,0 +1,87 @@
+"""A bake can be cancelled and leaves the scene as it was; generation runs off
+Blender's main thread (what lets the UI take Esc); the bake settings are
+defined once and the operator takes unset ones from the scene.
+
+The modal operator needs a window (Esc, timers), which a headless Blender has
+not: this test drives the same BakeJob the operator runs."""
+
+import os
+import sys
+import threading
+import time
+
+import bpy
+
+sys.path.insert(0, os.path.dirname(__file__))
+import poise_test_support as support  # noqa: E402
+
+sys.path.insert(0, os.path.join(support.REPO, "scripts"))
+import demo_scene  # noqa: E402
+
+
+def main():
+    args = support.parse_args()
+    support.enable_addon(args)
+    support.require_native(args)
+    support.require_model(args)
+    from poise import core, properties
+    context = bpy.context
+    scene = context.scene
+
+    # Cancelled: BakeCancelled, and no action made or assigned.
+    armature, empty = demo_scene.build(context, fps=30, duration=20.0, model_path=args.model)
+    actions = set(bpy.data.actions.keys())
+    job = core.prepare_bake(context, armature, model_path=args.model)
+    calls = []
+    try:
+        job.generate(cancelled=lambda: calls.append(1) or len(calls) > 2)
+        support.check(False, "a cancelled generation returned")
+    except core.BakeCancelled as e:
+        support.check("cancelled" in str(e), "message: %s" % e)
+    support.check(job.result is None, "a cancelled job kept a result")
+    support.check(len(calls) == 3, "generation went on after the cancel: %d calls" % len(calls))
+    support.check(set(bpy.data.actions.keys()) == actions,
+                  "a cancelled bake changed the actions: %s"
+                  % (set(bpy.data.actions.keys()) ^ actions))
+    support.check(armature.animation_data is None or armature.animation_data.action is None,
+                  "a cancelled bake assigned an action")
+    support.check(not armature.poise.has_bake, "a cancelled bake stored figures")
+
+    # On a worker thread, the main thread keeps running while it generates
+    # (the native generator releases the GIL; no progress callback here).
+    job = core.prepare_bake(context, armature, model_path=args.model)
+    worker = threading.Thread(target=job.generate)
+    spins, t0 = 0, time.perf_counter()
+    worker.start()
+    while worker.is_alive():
+        spins += 1
+    seconds = time.perf_counter() - t0
+    support.check(job.result is not None, "the worker produced no result")
+    support.check(spins > 10000, "the main thread ran %d loops in the %.2f s the worker "
+                  "generated: the generator holds the GIL" % (spins, seconds))
+    result = core.finish_bake(context, job)
+    support.check(result["frames"] == 601 and armature.animation_data.action == result["action"],
+                  "finish_bake after a threaded generation: %r" % result.get("frames"))
+
+    # Defined once: the operator has exactly the scene's bake settings, and
+    # takes every one it is not given from the scene.
+    op_props = {p.identifier for p in bpy.ops.poise.bake.get_rna_type().properties} - {"rna_type"}
+    support.check(op_props == set(properties.BAKE_SETTINGS),
+                  "operator properties %s, scene settings %s"
+                  % (sorted(op_props), sorted(properties.BAKE_SETTINGS)))
+    settings = scene.poise
+    settings.model_path = args.model
+    settings.use_scene_range = False
+    settings.frame_start, settings.frame_end = 5, 40
+    context.view_layer.objects.active = empty
+    support.check(bpy.ops.poise.bake() == {'FINISHED'}, "bake with the scene's settings")
+    support.check(armature.poise.bake_frames == 36,
+                  "the scene's range 5-40 gave %d frames" % armature.poise.bake_frames)
+    support.check(bpy.ops.poise.bake(use_scene_range=True) == {'FINISHED'}, "explicit setting")
+    support.check(armature.poise.bake_frames == scene.frame_end - scene.frame_start + 1,
+                  "use_scene_range=True gave %d frames" % armature.poise.bake_frames)
+    print("OK: cancel leaves the scene unchanged; the main thread ran %d loops during a "
+          "%.2f s generation; settings defined once" % (spins, seconds))
+
+
+main()

@@ -1,0 +1,95 @@
+"""In a real Blender window (run under xvfb-run with --enable-event-simulate):
+Bake from the UI runs modally, and Esc pressed while it generates cancels it
+and leaves the scene unchanged; a second bake, not interrupted, finishes.
+
+    xvfb-run -a blender --factory-startup --enable-event-simulate \\
+        --python blend_tests/window_bake_esc.py -- --model PATH --addon-dir addon
+
+Exits 0 when both hold, 1 when not (os._exit: Blender's own exit code does not
+see failures inside timers)."""
+
+import os
+import sys
+import time
+
+import bpy
+
+sys.path.insert(0, os.path.dirname(__file__))
+import poise_test_support as support  # noqa: E402
+
+sys.path.insert(0, os.path.join(support.REPO, "scripts"))
+import demo_scene  # noqa: E402
+
+STATE = {}
+
+
+def fail(message):
+    print("FAIL: %s" % message, flush=True)
+    os._exit(1)
+
+
+def invoke_bake(duration):
+    win = bpy.context.window_manager.windows[0]
+    area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
+    with bpy.context.temp_override(window=win, area=area):
+        armature, empty = demo_scene.build(bpy.context, fps=30, duration=duration,
+                                           model_path=STATE["model"])
+        bpy.context.view_layer.objects.active = empty
+        bpy.context.scene.poise.model_path = STATE["model"]
+        STATE["armature"], STATE["actions"] = armature, set(bpy.data.actions.keys())
+        result = bpy.ops.poise.bake('INVOKE_DEFAULT')
+    if result != {'RUNNING_MODAL'}:
+        fail("Bake from the UI returned %r, not RUNNING_MODAL" % result)
+    STATE["t0"] = time.perf_counter()
+
+
+def first_bake():
+    invoke_bake(1000.0)  # 30,000 frames: several seconds of generation
+    bpy.app.timers.register(press_esc, first_interval=0.3)
+
+
+def press_esc():
+    win = bpy.context.window_manager.windows[0]
+    win.event_simulate(type='ESC', value='PRESS')
+    win.event_simulate(type='ESC', value='RELEASE')
+    bpy.app.timers.register(check_cancelled, first_interval=0.5)
+
+
+def check_cancelled():
+    armature = STATE["armature"]
+    if time.perf_counter() - STATE["t0"] < 6.0 and not armature.poise.has_bake:
+        return 0.5  # let the worker notice and stop
+    if armature.poise.has_bake:
+        fail("Esc did not cancel: the bake of 30,000 frames finished")
+    if set(bpy.data.actions.keys()) != STATE["actions"]:
+        fail("the cancelled bake changed the actions")
+    STATE["cancelled_after"] = time.perf_counter() - STATE["t0"]
+    invoke_bake(4.0)
+    bpy.app.timers.register(check_finished, first_interval=0.5)
+    return None
+
+
+def check_finished():
+    armature = STATE["armature"]
+    if not armature.poise.has_bake:
+        if time.perf_counter() - STATE["t0"] > 60:
+            fail("the uninterrupted bake did not finish in 60 s")
+        return 0.25
+    if armature.poise.bake_frames != 121:
+        fail("the modal bake wrote %d frames, expected 121" % armature.poise.bake_frames)
+    print("OK: Esc cancelled a modal bake, scene unchanged; an uninterrupted one wrote %d "
+          "frames" % armature.poise.bake_frames, flush=True)
+    os._exit(0)
+
+
+def main():
+    args = support.parse_args()
+    support.enable_addon(args)
+    support.require_native(args)
+    support.require_model(args)
+    STATE["model"] = args.model
+    bpy.app.timers.register(first_bake, first_interval=1.0)
+    bpy.app.timers.register(lambda: fail("timed out after 120 s"), first_interval=120.0)
+
+
+main()
