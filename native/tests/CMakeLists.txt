@@ -32,7 +32,12 @@ poise_core_test(fixtures_test fixtures_test.cpp)
 poise_core_test(network_kernels_test network_kernels_test.cpp)
 poise_core_test(history_window_test history_window_test.cpp)
 poise_core_test(resample_test resample_test.cpp)
+poise_core_test(foot_lock_test foot_lock_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
 
 add_test(NAME cli_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:poise> ${POISE_FIXTURES_DIR})
+
+poise_core_test(motion_generator_test motion_generator_test.cpp)
+target_compile_definitions(motion_generator_test PRIVATE
+  POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
