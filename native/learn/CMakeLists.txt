@@ -31,6 +31,13 @@ if(POISE_WITH_TESTS)
     POISE_PAPER_MODEL="${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl")
   gtest_discover_tests(runtime_test DISCOVERY_TIMEOUT 120)
 
+  add_executable(evaluation_test tests/evaluation_test.cpp)
+  target_link_libraries(evaluation_test PRIVATE poise_learn GTest::gtest GTest::gtest_main)
+  target_include_directories(evaluation_test PRIVATE src)
+  target_compile_definitions(evaluation_test PRIVATE
+    POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures")
+  gtest_discover_tests(evaluation_test DISCOVERY_TIMEOUT 120)
+
   add_executable(gait_test tests/gait_test.cpp)
   target_link_libraries(gait_test PRIVATE poise_learn GTest::gtest GTest::gtest_main)
   target_include_directories(gait_test PRIVATE src)

@@ -108,7 +108,7 @@ class NearestNeighbourBaseline : public Method {
     const long n = static_cast<long>(keys.size() / kWindowSize);
     keys_ = Eigen::Map<Eigen::MatrixXf>(keys.data(), kWindowSize, n);
     poses_ = Eigen::Map<Eigen::MatrixXf>(poses.data(), layout_.pose_size(), n);
-    key_norms_ = keys_.colwise().squaredNorm();
+    key_norms_ = keys_.colwise().squaredNorm().transpose();
   }
 
   std::string name() const override { return "nearest-neighbour"; }
@@ -126,7 +126,11 @@ class NearestNeighbourBaseline : public Method {
       ComWindow(com, t, frame, query.data());
       // argmin |k - q|^2 = |k|^2 - 2 k.q (|q|^2 is the same for all).
       Eigen::Index best;
-      (key_norms_.transpose() - 2.0f * keys_.transpose() * query).minCoeff(&best);
+      // (Both sides column vectors: a row minus a column read past the end of
+      // the products, so the search picked near-random frames until the test
+      // caught it.)
+      const Eigen::VectorXf distance = key_norms_ - 2.0f * (keys_.transpose() * query);
+      distance.minCoeff(&best);
       previous = DecodePose(layout_, poses_.col(best).data(), frame);
       // The same COM constraint the generator applies (GeneratorOptions::com_correction).
       previous.root_position += com[t] - CenterOfMass(truth.skeleton, previous);
