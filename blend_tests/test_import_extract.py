@@ -84,7 +84,8 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "rig_walk.bvh")
         write_rig_bvh(path, module)
-        clip = module.import_bvh(path)
+        clip = module.import_bvh(path, on_floor=True)
+        as_written = module.import_bvh(path)
         result = bpy.ops.poise.import_bvh(filepath=path)
     support.check(result == {'FINISHED'}, "import returned %r" % result)
     armature = bpy.context.active_object
@@ -113,12 +114,31 @@ def main():
                       "frame %d: pose-bone COM %s, core COM %s" % (f, blender_com, com[f]))
     support.check(worst < 1e-5, "pose bones differ from the core's FK by %.2e m" % worst)
     print("imported %d frames: pose bones match the core's FK to %.1e m" % (n, worst))
+    # On the floor: the 5th percentile of the lowest foot point (ankle or toe
+    # end, from the FK above) is at z = 0; the file's own height is kept only
+    # with on_floor=False, the difference being the reported shift.
+    feet = [rig_math.JOINTS.index(name) for name in ("LeftFoot", "RightFoot")]
+    lowest = np.minimum(joints[:, feet, 2], tails[:, feet, 2]).min(axis=1)
+    support.check(abs(np.percentile(lowest, 5)) < 2e-3,
+                  "imported feet stand at %.1f cm, not on the floor"
+                  % (100 * np.percentile(lowest, 5)))
+    shift = np.asarray(clip["root"])[:, 2] - np.asarray(as_written["root"])[:, 2]
+    support.check(np.abs(shift - clip["floor_shift_m"]).max() < 1e-9 and
+                  abs(clip["floor_shift_m"]) > 0.005,
+                  "on_floor moved the root by %s, reported %.4f m"
+                  % (shift[:3], clip["floor_shift_m"]))
 
     bpy.context.view_layer.objects.active = armature
     support.check(bpy.ops.poise.extract_com() == {'FINISHED'}, "extract_com failed")
     empty = armature.poise.com_empty
-    support.check(empty is not None and empty.poise.armature == armature,
+    support.check(empty is not None and empty.poise.role == 'COM',
                   "extract_com must create a linked COM empty")
+    # The imported body is not the model's: a rig of the model's body was
+    # added, following the same empty (a bake from the empty drives it).
+    model_rig = empty.poise.armature
+    support.check(model_rig is not None and model_rig != armature and
+                  model_rig.poise.com_empty == empty and model_rig.name == "rig_walk_Poise",
+                  "extract_com added no model rig for the empty: %r" % model_rig)
     keys = empty.animation_data.action.fcurves
 
     def key_values():
@@ -137,6 +157,9 @@ def main():
     bpy.ops.poise.extract_com()
     support.check(len([fc for fc in keys if fc.data_path == "location"]) == 3,
                   "re-extracting duplicated the location curves")
+    support.check(empty.poise.armature == model_rig and
+                  len([o for o in bpy.data.objects if o.name.startswith("rig_walk_Poise")]) == 1,
+                  "re-extracting added a second model rig")
     support.check(np.abs(key_values() - com).max() < 1e-5, "re-extracted COM keys differ")
 
     # The re-bake needs the model: without it the whole test is a skip CTest
@@ -147,7 +170,22 @@ def main():
                   == {'FINISHED'}, "re-bake of the extracted COM failed")
     support.check(armature.animation_data.action != before and before.use_fake_user,
                   "re-bake must keep the imported action")
-    print("re-baked the extracted COM: mean error %.2f cm" % armature.poise.com_error_mean_cm)
+    own_body = armature.poise.com_error_mean_cm
+    print("re-baked the extracted COM on the imported body: mean error %.2f cm" % own_body)
+    # Baked on the model's body, the COM follows the extracted path.
+    bpy.context.view_layer.objects.active = empty
+    support.check(bpy.ops.poise.bake(model_path=args.model) == {'FINISHED'},
+                  "bake of the model rig failed")
+    stats = model_rig.poise
+    support.check(stats.has_bake and stats.com_error_mean_cm < 0.3 and stats.com_error_max_cm < 1.0,
+                  "the model rig follows the extracted COM to %.2f cm mean, %.2f max"
+                  % (stats.com_error_mean_cm, stats.com_error_max_cm))
+    support.check(stats.lowest_foot_cm > -1.0, "the model rig's feet sink to %.1f cm"
+                  % stats.lowest_foot_cm)
+    print("baked on the model's body: COM %.2f cm mean, %.2f max; lowest foot %.1f cm "
+          "(on the imported body: %.2f cm mean)" % (stats.com_error_mean_cm,
+                                                    stats.com_error_max_cm,
+                                                    stats.lowest_foot_cm, own_body))
     print("OK: import BVH and extract COM")
 
 

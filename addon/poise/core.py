@@ -283,7 +283,7 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
     difference = rest.max_difference(model.rest_offsets, model.end_offsets)
     if difference > 1e-3:
         report('WARNING', "Armature '%s' differs from the model's rig by %.1f cm: the COM "
-               "will not follow exactly (use Add COM rig for this model)"
+               "will not follow exactly (bake the rig Extract COM adds, or use Add COM rig)"
                % (armature.name, difference * 100))
 
     # The COM path at 30 fps, in armature space (the generator's world).
@@ -501,10 +501,17 @@ def armature_facing_track(armature, frames):
     return local + rig_math.heading_of_matrix(rig_math.rotation_part(_matrix(armature)))
 
 
-def extract_com(context, armature=None, report=print_report):
+def extract_com(context, armature=None, add_model_rig=True, model_path="",
+                report=print_report):
     """Writes the COM of the armature's action as location keys on its COM
     empty (created and linked when missing), and its facing as Z rotation
-    keys, so that a re-bake keeps both. Returns the empty."""
+    keys, so that a re-bake keeps both. Returns the empty.
+
+    add_model_rig: when the armature's proportions are not the model's (an
+    imported BVH), also add a rig of the model's body beside it (the same
+    floor) that follows this empty, or reuse the one an earlier extract
+    added: baking it retargets the motion onto the body the model animates,
+    which the armature itself can only follow approximately."""
     if armature is None:
         armature, _ = find_rig(context.active_object)
     rig_armature.check_rig(armature)
@@ -528,7 +535,38 @@ def extract_com(context, armature=None, report=print_report):
     report('INFO', "%s COM empty '%s' with %d location and facing keys (frames %d-%d)"
            % ("Created" if created else "Updated", empty.name, len(frames), frames[0],
               frames[-1]))
+    if add_model_rig:
+        _model_rig_for(context, armature, empty, model_path, report)
+        context.view_layer.objects.active = armature
     return empty
+
+
+def _model_rig_for(context, armature, empty, model_path, report):
+    """The model-body rig that follows `empty` (see extract_com), or None when
+    the armature already has the model's proportions."""
+    try:
+        model = load_model(model_path)
+    except PoiseError as e:
+        report('WARNING', "No rig of the model's body added: %s" % e)
+        return None
+    if rig_armature.RestFrame(armature).max_difference(model.rest_offsets,
+                                                       model.end_offsets) <= 1e-3:
+        return None
+    rig = empty.poise.armature
+    if (rig is not None and rig != armature and rig.name in context.scene.objects and
+            rig_armature.RestFrame(rig).max_difference(model.rest_offsets,
+                                                       model.end_offsets) <= 1e-3):
+        return rig  # added by an earlier extract
+    rig = rig_armature.create_armature(context, armature.name + "_Poise", model.rest_offsets,
+                                       model.end_offsets,
+                                       location=tuple(armature.matrix_world.translation))
+    rig.poise.role = 'RIG'
+    rig.poise.com_empty = empty
+    empty.poise.armature = rig  # a bake from the empty drives the model's body
+    report('INFO', "Added '%s', the model's body, following '%s': select it (or the empty) "
+           "and Bake to put this motion on the body the model animates"
+           % (rig.name, empty.name))
+    return rig
 
 
 # --- Import BVH -----------------------------------------------------------------------------
@@ -537,15 +575,18 @@ UNIT_CHOICES = ('AUTO', 'm', 'cm', 'mm', 'in', 'cmu')
 
 
 def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene_range=True,
-               report=print_report):
+               on_floor=True, report=print_report):
     """Reads a BVH (any skeleton the core supports) onto the rig as a new
-    armature with an action starting at the scene's first frame. Returns the
+    armature with an action starting at the scene's first frame. on_floor:
+    the clip is moved up or down so its feet stand on the armature's floor
+    (z = 0), whatever height the file's skeleton put them at. Returns the
     armature."""
     module = _native()
     try:
         clip = module.import_bvh(bpy.path.abspath(filepath),
                                  None if source_units in ('', 'AUTO') else source_units,
-                                 bpy.path.abspath(map_path) if map_path else None)
+                                 bpy.path.abspath(map_path) if map_path else None,
+                                 on_floor=on_floor)
     except (ValueError, RuntimeError) as e:
         raise PoiseError(str(e)) from e
     scene = context.scene
@@ -579,6 +620,10 @@ def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene
     armature.select_set(True)
     context.view_layer.objects.active = armature
     report('INFO', "Imported %s (%s): %d frames" % (filepath, clip["family"], count))
+    if on_floor and abs(clip["floor_shift_m"]) >= 0.005:
+        report('INFO', "Put on the floor: moved %s by %.1f cm (its feet were %s it)"
+               % ("up" if clip["floor_shift_m"] > 0 else "down", abs(clip["floor_shift_m"]) * 100,
+                  "below" if clip["floor_shift_m"] > 0 else "above"))
     for line in clip["report"].splitlines()[1:]:
         report('INFO', line.strip())
     return armature

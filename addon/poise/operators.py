@@ -160,8 +160,15 @@ class POISE_OT_extract_com(bpy.types.Operator):
             return False
         return True
 
+    add_model_rig: BoolProperty(
+        name="Add a rig of the model's body", default=True,
+        description="When this armature's proportions are not the model's (an imported BVH), "
+        "also add a Poise rig that follows the extracted COM: baking it puts the motion on the "
+        "body the model animates")
+
     def execute(self, context):
-        return _run(self, core.extract_com, context)
+        return _run(self, core.extract_com, context, add_model_rig=self.add_model_rig,
+                    model_path=context.scene.poise.model_path)
 
 
 class POISE_OT_import_bvh(bpy.types.Operator, ImportHelper):
@@ -182,6 +189,9 @@ class POISE_OT_import_bvh(bpy.types.Operator, ImportHelper):
     map_path: StringProperty(name="Joint map", subtype='FILE_PATH',
                              description="Optional JSON joint map; empty: detect")
     update_scene_range: BoolProperty(name="Update scene range", default=True)
+    on_floor: BoolProperty(name="Put on the floor", default=True,
+                           description="Move the clip up or down so its feet stand on z = 0 "
+                           "(off: the height the file's skeleton puts them at)")
 
     @classmethod
     def poll(cls, context):
@@ -190,7 +200,7 @@ class POISE_OT_import_bvh(bpy.types.Operator, ImportHelper):
     def execute(self, context):
         return _run(self, core.import_bvh, context, self.filepath,
                     source_units=self.source_units, map_path=self.map_path,
-                    update_scene_range=self.update_scene_range)
+                    update_scene_range=self.update_scene_range, on_floor=self.on_floor)
 
 
 class POISE_OT_retry_native(bpy.types.Operator):

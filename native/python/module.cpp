@@ -24,6 +24,7 @@
 
 #include "poise/bvh.h"
 #include "poise/center_of_mass.h"
+#include "poise/clip_ops.h"
 #include "poise/com_constraint.h"
 #include "poise/gait_metrics.h"
 #include "poise/joint_map.h"
@@ -310,7 +311,7 @@ std::string ReportText(const std::string& path, const RetargetReport& report) {
 }
 
 py::dict ImportBvh(const std::string& path, const std::optional<std::string>& source_units,
-                   const std::optional<std::string>& map_path) {
+                   const std::optional<std::string>& map_path, bool on_floor) {
   RetargetOptions options;
   if (source_units && !source_units->empty()) {
     options.source_units = ParseLengthUnit(*source_units);
@@ -325,6 +326,10 @@ py::dict ImportBvh(const std::string& path, const std::optional<std::string>& so
     py::gil_scoped_release release;
     result = LoadRigClip(path, options);
   }
+  // The rig's feet on z = 0 (clip_ops.h FloorHeight: the 5th percentile of
+  // the lowest foot point), as the data set and the generator have them.
+  const double floor = on_floor ? FloorHeight(result.clip) : 0.0;
+  if (on_floor) PutOnFloor(&result.clip);
   auto [root, rotations] = PosesToArrays(result.clip.poses);
   py::dict out;
   out["root"] = root;
@@ -334,6 +339,7 @@ py::dict ImportBvh(const std::string& path, const std::optional<std::string>& so
   out["fps"] = RigClip::kFps;
   out["family"] = result.report.map.family;
   out["report"] = ReportText(path, result.report);
+  out["floor_shift_m"] = -floor;  // how far the clip was moved up (negative: down)
   return out;
 }
 
@@ -493,9 +499,10 @@ PYBIND11_MODULE(_poise, m) {
       "(root (M, 3), rotations (M, 15, 4)) at fractional sample indices (M,) of the poses\n"
       "(clamped to the clip): the root linearly, rotations by slerp (resample.h).");
   m.def("import_bvh", &ImportBvh, py::arg("path"), py::arg("source_units") = py::none(),
-        py::arg("map_path") = py::none(),
-        "Reads a BVH onto the rig (retargeted, 30 fps). Returns dict(root, rotations,\n"
-        "rest_offsets, end_offsets, fps, family, report).");
+        py::arg("map_path") = py::none(), py::arg("on_floor") = false,
+        "Reads a BVH onto the rig (retargeted, 30 fps); on_floor: moved up or down so the\n"
+        "feet stand on z = 0 (the 5th percentile of the lowest foot point). Returns\n"
+        "dict(root, rotations, rest_offsets, end_offsets, fps, family, report, floor_shift_m).");
   m.def("center_of_mass", &CenterOfMassArray, py::arg("rest_offsets"), py::arg("end_offsets"),
         py::arg("root"), py::arg("rotations"), "COM of every frame, (N, 3).");
   m.def("forward_kinematics", &ForwardKinematicsArrays, py::arg("rest_offsets"),
