@@ -4,9 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <string>
 
+#include "poise/bvh.h"
+#include "poise/kinematics.h"
 #include "poise/retarget.h"
+#include "poise/rotation.h"
+#include "poise/units.h"
 
 namespace poise {
 namespace {
@@ -42,6 +48,92 @@ TEST_P(Fixture, RetargetsWithTheExpectedFamilyUnitsAndRootMode) {
   const double hips = r.clip.poses[0].root_position.z();
   EXPECT_GT(hips, 0.8);
   EXPECT_LT(hips, 1.15);
+}
+
+// World positions (file units, file axes) of every joint of source frame f,
+// by forward kinematics written out here from the BVH definition, with none
+// of the reader's or the retargeter's code: each joint's rotation is the
+// product of its rotation channels in file order, its position the parent's
+// plus the parent's rotation of its OFFSET; the root adds its position
+// channels to the OFFSET or replaces it (root_mode).
+std::vector<Eigen::Vector3d> SourcePositions(const BvhDocument& doc, int f, bool offset_plus) {
+  std::vector<Eigen::Vector3d> position(doc.joints.size());
+  std::vector<Eigen::Matrix3d> rotation(doc.joints.size());
+  size_t at = 0;
+  for (size_t j = 0; j < doc.joints.size(); ++j) {
+    const BvhJoint& joint = doc.joints[j];
+    Eigen::Matrix3d local = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d translation = joint.offset, channels(0, 0, 0);
+    bool has_position = false;
+    for (BvhChannel c : joint.channels) {
+      const double v = doc.frames[f][at++];
+      const double radians = v * M_PI / 180.0;
+      switch (c) {
+        case BvhChannel::kXposition:
+          channels.x() = v;
+          has_position = true;
+          break;
+        case BvhChannel::kYposition:
+          channels.y() = v;
+          has_position = true;
+          break;
+        case BvhChannel::kZposition:
+          channels.z() = v;
+          has_position = true;
+          break;
+        case BvhChannel::kXrotation:
+          local = local * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix();
+          break;
+        case BvhChannel::kYrotation:
+          local = local * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix();
+          break;
+        case BvhChannel::kZrotation:
+          local = local * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          break;
+      }
+    }
+    if (has_position) translation = offset_plus ? joint.offset + channels : channels;
+    if (joint.parent < 0) {
+      position[j] = translation;
+      rotation[j] = local;
+    } else {
+      position[j] = position[joint.parent] + rotation[joint.parent] * translation;
+      rotation[j] = rotation[joint.parent] * local;
+    }
+  }
+  return position;
+}
+
+TEST_P(Fixture, RigJointsLandOnTheSourceJointsByAnIndependentForwardKinematics) {
+  // The retargeter reports its own error against targets its own sampler
+  // makes; here the check is against the file itself.
+  const FixtureCase& c = GetParam();
+  const BvhDocument doc = ReadBvh(kMocap + c.file);
+  const RetargetResult r = LoadRigClip(kMocap + c.file);
+  ASSERT_TRUE(r.report.dropped_frames.empty()) << "the fixtures have no bind pose";
+  const double metres = MetresPerUnit(r.report.source_unit);
+  const int step = static_cast<int>(std::lround(c.source_fps / 30.0));
+  double sum = 0, worst = 0;
+  int count = 0;
+  for (int k = 0; k < r.clip.frame_count(); ++k) {
+    const int f = k * step;
+    if (f >= static_cast<int>(doc.frames.size())) break;
+    const auto source =
+        SourcePositions(doc, f, c.root_mode == RootPositionMode::kOffsetPlusChannels);
+    const RigGlobalPose g = ForwardKinematics(r.clip.skeleton, r.clip.poses[k]);
+    for (int j = 0; j < kRigJointCount; ++j) {
+      const int s = r.report.map.joints[j];
+      ASSERT_GE(s, 0);
+      const Eigen::Vector3d expected = BvhToBlender(Eigen::Vector3d(source[s] * metres));
+      const double error = (g.joint_positions[j] - expected).norm();
+      sum += error;
+      worst = std::max(worst, error);
+      ++count;
+    }
+  }
+  ASSERT_GT(count, 15 * 50);
+  EXPECT_LT(sum / count, 0.01) << c.file << ": mean rig-joint distance from the file's joints";
+  EXPECT_LT(worst, 0.03) << c.file << ": largest rig-joint distance from the file's joints";
 }
 
 INSTANTIATE_TEST_SUITE_P(
