@@ -56,6 +56,7 @@ def test_native_mismatch(args):
             message = failing(lambda: bpy.ops.poise.add_com_rig(), "Python 3.10")
             try:
                 native.load()
+                support.check(False, "load() accepted a module built for Python 3.10")
             except native.NativeModuleError as e:
                 support.check("cmake --build" in str(e) and "POISE_PYTHON" in str(e),
                               "no rebuild command in %r" % str(e))
@@ -116,31 +117,26 @@ def test_bake_errors(args):
         failing(lambda: ops.bake(model_path=f.name), "model")
     finally:
         os.unlink(f.name)
-    failing(lambda: ops.bake(start_pose='CURRENT', model_path=args.model)
-            if os.path.exists(args.model) else ops.bake(model_path="/nonexistent.pmdl"),
-            "action" if os.path.exists(args.model) else "missing")
+    failing(lambda: ops.bake(start_pose='CURRENT', model_path=args.model), "action")
 
     # An absurd key, or a jump no body makes, names the scene frame and value.
-    if os.path.exists(args.model):
-        empty.location = (1e9, 0.0, 0.9)
-        empty.keyframe_insert("location", frame=7)
-        scene.frame_set(scene.frame_current)  # evaluate the keys
-        failing(lambda: ops.bake(model_path=args.model), "key of 1e+09 at frame 7")
-        fc = [c for c in empty.animation_data.action.fcurves
-              if c.data_path == "location" and c.array_index == 0][0]
-        fc.keyframe_points.remove(fc.keyframe_points[1])
-        empty.location = (0.0, 0.0, 0.9)
-        empty.keyframe_insert("location", frame=7)
-        empty.location = (500.0, 0.0, 0.9)
-        empty.keyframe_insert("location", frame=8)
-        scene.frame_set(scene.frame_current)
-        failing(lambda: ops.bake(model_path=args.model), " and 8 (")
-        for c in empty.animation_data.action.fcurves:
-            for point in [p for p in c.keyframe_points if p.co[0] in (7.0, 8.0)][::-1]:
-                c.keyframe_points.remove(point)
-        scene.frame_set(scene.frame_current)
-    else:
-        print("  (the absurd-key cases need the model: %s is missing)" % args.model)
+    empty.location = (1e9, 0.0, 0.9)
+    empty.keyframe_insert("location", frame=7)
+    scene.frame_set(scene.frame_current)  # evaluate the keys
+    failing(lambda: ops.bake(model_path=args.model), "key of 1e+09 at frame 7")
+    fc = [c for c in empty.animation_data.action.fcurves
+          if c.data_path == "location" and c.array_index == 0][0]
+    fc.keyframe_points.remove(fc.keyframe_points[1])
+    empty.location = (0.0, 0.0, 0.9)
+    empty.keyframe_insert("location", frame=7)
+    empty.location = (500.0, 0.0, 0.9)
+    empty.keyframe_insert("location", frame=8)
+    scene.frame_set(scene.frame_current)
+    failing(lambda: ops.bake(model_path=args.model), " and 8 (")
+    for c in empty.animation_data.action.fcurves:
+        for point in [p for p in c.keyframe_points if p.co[0] in (7.0, 8.0)][::-1]:
+            c.keyframe_points.remove(point)
+    scene.frame_set(scene.frame_current)
 
     # Units the generator would misread: a scaled armature, a scene unit scale.
     armature.scale = (0.5, 0.5, 0.5)
@@ -185,6 +181,9 @@ def main():
     test_polls()
     test_native_mismatch(args)
     support.require_native(args)
+    # The bake cases need the model (the shipped one is in the repository):
+    # without it the test is a skip CTest sees, never a pass with cases left out.
+    support.require_model(args)
     test_bake_errors(args)
     test_import_errors()
     print("OK: operator polls and error paths")
