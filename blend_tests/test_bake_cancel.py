@@ -62,6 +62,21 @@ def main():
     result = core.finish_bake(context, job)
     support.check(result["frames"] == 601 and armature.animation_data.action == result["action"],
                   "finish_bake after a threaded generation: %r" % result.get("frames"))
+    # The bindings measure any clip as the bake does, and hold a COM path.
+    module, model = core._native(), job.model
+    gait, contacts = module.measure_gait(model.rest_offsets, model.end_offsets,
+                                         job.result["root"], job.result["rotations"])
+    support.check(all(abs(gait[k] - job.result["gait"][k]) <= 1e-9 * (1 + abs(gait[k]))
+                      for k in gait) and
+                  (contacts == job.result["contacts"]).all(),
+                  "measure_gait differs from the bake's own measures")
+    shifted = job.com30 + [0.05, 0.0, -0.03]
+    root, rotations = module.apply_com_constraint(model.rest_offsets, model.end_offsets,
+                                                  job.result["root"], job.result["rotations"],
+                                                  shifted)
+    com = module.center_of_mass(model.rest_offsets, model.end_offsets, root, rotations)
+    support.check(abs(com - shifted).max() < 2e-3, "apply_com_constraint missed the COM by "
+                  "%.1f mm" % (1000 * abs(com - shifted).max()))
 
     # Defined once: the operator has exactly the scene's bake settings, and
     # takes every one it is not given from the scene.

@@ -474,6 +474,40 @@ PYBIND11_MODULE(_poise, m) {
       "(root, rotations) with every foot below the floor z = 0 lifted onto it by bending its\n"
       "leg (com_constraint.h): for motion resampled between frames, whose feet can dip.");
   m.def(
+      "measure_gait",
+      [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
+        const RigClip clip{SkeletonFromArrays(offsets, ends),
+                           PosesFromArrays(root, rotations, "root", "rotations")};
+        return py::make_tuple(GaitDict(MeasureGait(clip)), ContactsArray(clip));
+      },
+      py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
+      "(gait dict, contacts (N, 2) bool) of motion at 30 fps (gait_metrics.h): the measures\n"
+      "the bake reports, for any clip.");
+  m.def(
+      "apply_com_constraint",
+      [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations,
+         const Array& com) {
+        const RigSkeleton skeleton = SkeletonFromArrays(offsets, ends);
+        std::vector<RigPose> poses = PosesFromArrays(root, rotations, "root", "rotations");
+        if (com.ndim() != 2 || com.shape(1) != 3 ||
+            static_cast<size_t>(com.shape(0)) != poses.size()) {
+          throw std::invalid_argument("com must be (N, 3), one per pose");
+        }
+        for (size_t f = 0; f < poses.size(); ++f) {
+          const Eigen::Vector3d target(com.at(f, 0), com.at(f, 1), com.at(f, 2));
+          if (!target.allFinite()) {
+            throw std::invalid_argument("com row " + std::to_string(f) + " is not finite");
+          }
+          ApplyComConstraint(skeleton, target, 1.0, &poses[f]);
+        }
+        auto [out_root, out_rotations] = PosesToArrays(poses);
+        return py::make_tuple(out_root, out_rotations);
+      },
+      py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
+      py::arg("com"),
+      "(root, rotations) moved so each pose's COM is com[f] (com_constraint.h: legs bend\n"
+      "before the root lifts; feet never end below z = 0).");
+  m.def(
       "facing_headings",
       [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
         const RigClip clip{SkeletonFromArrays(offsets, ends),
