@@ -41,3 +41,7 @@ add_test(NAME cli_exit_codes
 poise_core_test(motion_generator_test motion_generator_test.cpp)
 target_compile_definitions(motion_generator_test PRIVATE
   POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
+
+poise_core_test(no_allocation_test no_allocation_test.cpp)
+target_compile_definitions(no_allocation_test PRIVATE
+  POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
