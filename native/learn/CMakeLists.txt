@@ -16,35 +16,21 @@ target_compile_options(poise_learn PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 if(POISE_WITH_TESTS)
   include(GoogleTest)
-  add_executable(learn_test tests/learn_test.cpp)
-  target_link_libraries(learn_test PRIVATE poise_learn GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
-  target_include_directories(learn_test PRIVATE src)
-  target_compile_definitions(learn_test PRIVATE
-    POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures")
-  gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 120)
-
-  add_executable(runtime_test tests/runtime_test.cpp)
-  target_link_libraries(runtime_test PRIVATE poise_learn GTest::gtest GTest::gtest_main)
-  target_include_directories(runtime_test PRIVATE src)
-  target_compile_definitions(runtime_test PRIVATE
-    POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
-    POISE_PAPER_MODEL="${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl")
-  gtest_discover_tests(runtime_test DISCOVERY_TIMEOUT 120)
-
-  add_executable(evaluation_test tests/evaluation_test.cpp)
-  target_link_libraries(evaluation_test PRIVATE poise_learn GTest::gtest GTest::gtest_main)
-  target_include_directories(evaluation_test PRIVATE src)
-  target_compile_definitions(evaluation_test PRIVATE
-    POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures")
-  gtest_discover_tests(evaluation_test DISCOVERY_TIMEOUT 120)
-
-  add_executable(gait_test tests/gait_test.cpp)
-  target_link_libraries(gait_test PRIVATE poise_learn GTest::gtest GTest::gtest_main)
-  target_include_directories(gait_test PRIVATE src)
-  target_compile_definitions(gait_test PRIVATE
-    POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
-    POISE_PAPER_MODEL="${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl"
-    POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures"
-    POISE_GAIT_REFERENCE="${PROJECT_SOURCE_DIR}/native/paths/gait_reference.json")
-  gtest_discover_tests(gait_test DISCOVERY_TIMEOUT 120)
+  # Every learning test sees the committed fixtures, models and gait reference.
+  function(poise_learn_test name)
+    add_executable(${name} tests/${name}.cpp)
+    target_link_libraries(${name} PRIVATE poise_learn GTest::gtest GTest::gtest_main
+                          nlohmann_json::nlohmann_json)
+    target_include_directories(${name} PRIVATE src)
+    target_compile_definitions(${name} PRIVATE
+      POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
+      POISE_PAPER_MODEL="${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl"
+      POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures"
+      POISE_GAIT_REFERENCE="${PROJECT_SOURCE_DIR}/native/paths/gait_reference.json")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
+  endfunction()
+  poise_learn_test(learn_test)
+  poise_learn_test(runtime_test)
+  poise_learn_test(evaluation_test)
+  poise_learn_test(gait_test)
 endif()

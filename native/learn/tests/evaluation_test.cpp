@@ -2,6 +2,8 @@
 // (frame-weighted means, maxima, steps over travel) against sums done by
 // hand, and the nearest-neighbour baseline, which must copy the capture
 // exactly where the capture's own frames are in its table.
+#include "poise/evaluation.h"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -10,7 +12,6 @@
 
 #include "dataset.h"
 #include "poise/center_of_mass.h"
-#include "poise/evaluation.h"
 
 namespace poise {
 namespace {
@@ -33,8 +34,8 @@ std::vector<std::string> Row(const std::string& table, const std::string& start)
   return {};
 }
 
-ClipScore Score(const std::string& category, int frames, double angle, double com_max,
-                int onsets, double travel) {
+ClipScore Score(const std::string& category, int frames, double angle, double com_max, int onsets,
+                double travel) {
   ClipScore s;
   s.path = category + std::to_string(frames) + ".bvh";
   s.category = category;
@@ -58,14 +59,14 @@ TEST(ScoreTables, WeighsByFramesTakesMaximaAndDividesStepsByTravel) {
   const std::string table = ScoreTables(scores);
   const auto walk = Row(table, "| walk | standing | m |");
   ASSERT_GE(walk.size(), 17u);
-  EXPECT_EQ(walk[3], "2");        // clips
-  EXPECT_EQ(walk[4], "400");      // frames
-  EXPECT_EQ(walk[5], "17.50");    // (10 * 100 + 20 * 300) / 400
-  EXPECT_EQ(walk[6], "35.00");    // position, the same weighting
-  EXPECT_EQ(walk[8], "1.75");     // COM mean
-  EXPECT_EQ(walk[9], "3.00");     // COM max: the larger
+  EXPECT_EQ(walk[3], "2");                   // clips
+  EXPECT_EQ(walk[4], "400");                 // frames
+  EXPECT_EQ(walk[5], "17.50");               // (10 * 100 + 20 * 300) / 400
+  EXPECT_EQ(walk[6], "35.00");               // position, the same weighting
+  EXPECT_EQ(walk[8], "1.75");                // COM mean
+  EXPECT_EQ(walk[9], "3.00");                // COM max: the larger
   EXPECT_EQ(walk[15].substr(0, 4), "2.67");  // (10 + 30) / (5 + 10) steps per metre
-  EXPECT_EQ(walk[16], "15.00");   // clearance: the mean of 10 and 20 over clips
+  EXPECT_EQ(walk[16], "15.00");              // clearance: the mean of 10 and 20 over clips
   const auto all = Row(table, "| (all) | standing | m |");
   EXPECT_EQ(all[3], "3");
   EXPECT_EQ(all[4], "600");
