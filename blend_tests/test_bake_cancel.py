@@ -95,6 +95,11 @@ def main():
     support.check(bpy.ops.poise.bake(use_scene_range=True) == {'FINISHED'}, "explicit setting")
     support.check(armature.poise.bake_frames == scene.frame_end - scene.frame_start + 1,
                   "use_scene_range=True gave %d frames" % armature.poise.bake_frames)
+    # An argument of one call is not remembered for the next (SKIP_SAVE).
+    support.check(bpy.ops.poise.bake() == {'FINISHED'}, "bake after an explicit setting")
+    support.check(armature.poise.bake_frames == 36,
+                  "the last call's use_scene_range was remembered: %d frames"
+                  % armature.poise.bake_frames)
     print("OK: cancel leaves the scene unchanged; the main thread ran %d loops during a "
           "%.2f s generation; settings defined once" % (spins, seconds))
 

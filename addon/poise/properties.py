@@ -53,15 +53,19 @@ class BakeSettings:
     """The bake's settings, defined once. The scene keeps them (Scene.poise, what
     the panel edits); the Bake operator has the same properties and takes each
     one a caller does not set from the scene's (operators.POISE_OT_bake)."""
+    # SKIP_SAVE: an operator call's arguments are not remembered for the next
+    # call, which takes what it is not given from the scene.
     model_path: StringProperty(
-        name="Model", subtype='FILE_PATH',
+        name="Model", subtype='FILE_PATH', options={'SKIP_SAVE'},
         description="Model file (.pmdl); empty: the model shipped with the add-on")
-    start_pose: EnumProperty(name="Start pose", items=START_POSES, default='STANDING')
-    use_scene_range: BoolProperty(name="Scene range", default=True,
+    start_pose: EnumProperty(name="Start pose", items=START_POSES, default='STANDING',
+                             options={'SKIP_SAVE'})
+    use_scene_range: BoolProperty(name="Scene range", default=True, options={'SKIP_SAVE'},
                                   description="Bake the scene's frame range")
-    frame_start: IntProperty(name="Start", default=1, min=0)
-    frame_end: IntProperty(name="End", default=250, min=0)
+    frame_start: IntProperty(name="Start", default=1, min=0, options={'SKIP_SAVE'})
+    frame_end: IntProperty(name="End", default=250, min=0, options={'SKIP_SAVE'})
     foot_locking: BoolProperty(name="Foot locking (experimental)", default=False,
+                               options={'SKIP_SAVE'},
                                description="Pin planted feet with leg IK (models that predict "
                                "contacts); measured to add jitter so far, see docs/results.md")
 
