@@ -38,5 +38,5 @@ def register():
 def unregister():
     for module in reversed(_MODULES):
         module.unregister()
-    # Disabled, the add-on holds no model (tens of MB of LibTorch tensors).
+    # Disabled, the add-on holds no model (its weights and prepared runtime).
     core.forget_models()
