@@ -62,8 +62,10 @@ double MedianOf(int runs, F body) {
 // Sixteen independent vectors of fused multiply-adds: the arithmetic peak of
 // one core in multiply-adds per second, for the widest vectors this CPU runs.
 typedef float Lanes __attribute__((vector_size(64)));
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) float PeakLoop(
-    long iterations) {
+#if defined(__x86_64__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+float PeakLoop(long iterations) {
   Lanes acc[16];
   for (int i = 0; i < 16; ++i) acc[i] = Lanes{} + 1e-3f * i;
   const Lanes a = Lanes{} + 0.999f, b = Lanes{} + 1e-4f;

@@ -71,6 +71,17 @@ __attribute__((always_inline)) inline void Product(const float* __restrict w,
 // 42.8 against 53.4 us a step; AVX2 3 x 32).
 using Kernel = void (*)(const float*, const float*, int, int, const float*, int, int, float*);
 
+void ProductBaseline(const float* w, const float* b, int m, int k, const float* x, int s, int n,
+                     float* o) {
+  Product<4, 16, 2, 16, 16>(w, b, m, k, x, s, n, o);
+}
+
+struct Choice {
+  Kernel kernel;
+  const char* name;
+};
+
+#if defined(__x86_64__) && defined(__GNUC__)
 __attribute__((target("arch=x86-64-v4"))) void ProductAvx512(const float* w, const float* b, int m,
                                                              int k, const float* x, int s, int n,
                                                              float* o) {
@@ -83,22 +94,16 @@ __attribute__((target("arch=x86-64-v3"))) void ProductAvx2(const float* w, const
   Product<3, 32, 2, 32, 64>(w, b, m, k, x, s, n, o);
 }
 
-void ProductBaseline(const float* w, const float* b, int m, int k, const float* x, int s, int n,
-                     float* o) {
-  Product<4, 16, 2, 16, 16>(w, b, m, k, x, s, n, o);
-}
-
-struct Choice {
-  Kernel kernel;
-  const char* name;
-};
-
 Choice Choose() {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("x86-64-v4")) return {ProductAvx512, "AVX-512"};
   if (__builtin_cpu_supports("x86-64-v3")) return {ProductAvx2, "AVX2+FMA"};
   return {ProductBaseline, "x86-64 (SSE2)"};
 }
+#else
+// Other CPUs: the portable blocking, with whatever vectors the compiler targets.
+Choice Choose() { return {ProductBaseline, "portable"}; }
+#endif
 
 const Choice& Chosen() {
   static const Choice choice = Choose();
@@ -115,10 +120,12 @@ void SlidingProduct(const float* weights, const float* bias, int outputs, int in
 const char* SlidingProductInstructions() { return Chosen().name; }
 
 std::vector<NamedKernel> SupportedSlidingProducts() {
+  std::vector<NamedKernel> out = {{"baseline", ProductBaseline}};
+#if defined(__x86_64__) && defined(__GNUC__)
   __builtin_cpu_init();
-  std::vector<NamedKernel> out = {{"x86-64 (SSE2)", ProductBaseline}};
   if (__builtin_cpu_supports("x86-64-v3")) out.push_back({"AVX2+FMA", ProductAvx2});
   if (__builtin_cpu_supports("x86-64-v4")) out.push_back({"AVX-512", ProductAvx512});
+#endif
   return out;
 }
 

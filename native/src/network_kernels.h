@@ -19,7 +19,7 @@ void SlidingProduct(const float* weights, const float* bias, int outputs, int in
                     const float* x, int stride, int columns, float* out);
 
 // The instruction set SlidingProduct runs with here ("AVX-512", "AVX2+FMA",
-// "x86-64 (SSE2)").
+// "x86-64 (SSE2)"; "portable" on other CPUs).
 const char* SlidingProductInstructions();
 
 // Every instruction set's SlidingProduct this CPU can run, for tests.

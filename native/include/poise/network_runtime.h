@@ -78,7 +78,7 @@ class PoseNetworkRuntime {
   int64_t MultiplyAddsFull() const;
   int64_t MultiplyAddsIncremental() const;
   // The instruction set the kernels run with on this CPU ("AVX-512",
-  // "AVX2+FMA", "x86-64 (SSE2)").
+  // "AVX2+FMA", "x86-64 (SSE2)"; "portable" on other CPUs).
   static const char* Instructions();
 
  private:
