@@ -33,6 +33,7 @@ poise_core_test(network_kernels_test network_kernels_test.cpp)
 poise_core_test(history_window_test history_window_test.cpp)
 poise_core_test(resample_test resample_test.cpp)
 poise_core_test(foot_lock_test foot_lock_test.cpp)
+poise_core_test(crouch_variant_test crouch_variant_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
 
 add_test(NAME cli_exit_codes
