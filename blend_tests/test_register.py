@@ -17,6 +17,8 @@ def registered():
         "panel": hasattr(bpy.types, "POISE_PT_main"),
         "object_props": hasattr(bpy.types.Object, "poise"),
         "scene_props": hasattr(bpy.types.Scene, "poise"),
+        "load_handlers": len([h for h in bpy.app.handlers.load_pre
+                              if h.__module__.startswith("poise")]),
     }
 
 
@@ -117,7 +119,8 @@ def main():
     poise = support.enable_addon(args)
     state = registered()
     support.check(all(state["operators"]) and state["panel"] and state["object_props"]
-                  and state["scene_props"], "after register: %r" % state)
+                  and state["scene_props"] and state["load_handlers"] == 1,
+                  "after register: %r" % state)
     for name in OPERATORS:
         support.check(hasattr(bpy.ops.poise, name), "bpy.ops.poise.%s missing" % name)
     menu_draw_funcs = len(bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize())
@@ -125,14 +128,16 @@ def main():
     poise.unregister()
     state = registered()
     support.check(not any(state["operators"]) and not state["panel"]
-                  and not state["object_props"] and not state["scene_props"],
+                  and not state["object_props"] and not state["scene_props"]
+                  and state["load_handlers"] == 0,
                   "after unregister something is left: %r" % state)
     support.check(len(bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize())
                   == menu_draw_funcs - 1, "the import menu entry was not removed")
 
     poise.register()
     state = registered()
-    support.check(all(state["operators"]) and state["panel"], "after re-register: %r" % state)
+    support.check(all(state["operators"]) and state["panel"] and state["load_handlers"] == 1,
+                  "after re-register: %r" % state)
     support.check(len(bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize())
                   == menu_draw_funcs, "the import menu entry is registered twice")
     check_panel_draws(args)

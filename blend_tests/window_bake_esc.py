@@ -1,6 +1,7 @@
 """In a real Blender window (run under xvfb-run with --enable-event-simulate):
-Bake from the UI runs modally, and Esc pressed while it generates cancels it
-and leaves the scene unchanged; a second bake, not interrupted, finishes.
+Bake from the UI runs modally, no second bake starts meanwhile, and Esc
+pressed while it generates cancels it and leaves the scene unchanged; a second
+bake, not interrupted, finishes.
 
     xvfb-run -a blender --factory-startup --enable-event-simulate \\
         --python blend_tests/window_bake_esc.py -- --model PATH --addon-dir addon
@@ -45,6 +46,10 @@ def invoke_bake(duration):
 
 def first_bake():
     invoke_bake(1000.0)  # 30,000 frames: several seconds of generation
+    win = bpy.context.window_manager.windows[0]
+    with bpy.context.temp_override(window=win):
+        if bpy.ops.poise.bake.poll():
+            fail("a second bake could start while one runs")
     bpy.app.timers.register(press_esc, first_interval=0.3)
 
 

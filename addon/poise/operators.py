@@ -55,9 +55,15 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
     bl_label = "Bake"
     bl_options = {'REGISTER', 'UNDO'}
 
+    # Bakes running modally (from the UI); one at a time.
+    running = 0
+
     @classmethod
     def poll(cls, context):
         if not _object_mode(cls, context):
+            return False
+        if POISE_OT_bake.running:
+            cls.poll_message_set("A bake is running: wait for it, or press Esc to cancel it")
             return False
         obj = context.active_object
         if obj is None or obj.type not in {'ARMATURE', 'EMPTY'}:
@@ -102,6 +108,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         self._timer = wm.event_timer_add(0.1, window=context.window)
         wm.modal_handler_add(self)
         self._thread.start()
+        POISE_OT_bake.running += 1
         return {'RUNNING_MODAL'}
 
     def _generate(self):
@@ -125,6 +132,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         wm.event_timer_remove(self._timer)
         wm.progress_end()
         context.workspace.status_text_set(None)
+        POISE_OT_bake.running -= 1
         if self._error is not None:
             self.report({'WARNING'} if isinstance(self._error, core.BakeCancelled)
                         else {'ERROR'}, str(self._error))
@@ -224,13 +232,23 @@ _CLASSES = (POISE_OT_add_com_rig, POISE_OT_bake, POISE_OT_extract_com, POISE_OT_
             POISE_OT_retry_native)
 
 
+@bpy.app.handlers.persistent
+def _forget_running_bakes(_scene):
+    # Loading a file drops modal handlers without a last call: a bake that
+    # was running must not block the next one forever.
+    POISE_OT_bake.running = 0
+
+
 def register():
     for cls in _CLASSES:
         bpy.utils.register_class(cls)
     bpy.types.TOPBAR_MT_file_import.append(_menu_import)
+    bpy.app.handlers.load_pre.append(_forget_running_bakes)
 
 
 def unregister():
+    if _forget_running_bakes in bpy.app.handlers.load_pre:
+        bpy.app.handlers.load_pre.remove(_forget_running_bakes)
     bpy.types.TOPBAR_MT_file_import.remove(_menu_import)
     for cls in reversed(_CLASSES):
         bpy.utils.unregister_class(cls)
