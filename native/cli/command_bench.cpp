@@ -26,6 +26,7 @@
 #include "commands.h"
 #include "default_model.h"
 #include "poise/center_of_mass.h"
+#include "poise/gait_metrics.h"
 #include "poise/keyed_path.h"
 #include "poise/motion_generator.h"
 #include "poise/network_runtime.h"
@@ -44,11 +45,6 @@ std::string Fixed(double v, int digits) {
   char text[64];
   std::snprintf(text, sizeof text, "%.*f", digits, v);
   return text;
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 // Runs `body` `runs` times; each returns its own rate or time. The median.

@@ -111,10 +111,7 @@ GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>
   if (feet_with_pairs > 0) m.skating_cm_s = 100 * skating / feet_with_pairs;
   if (m.com_travel_m >= 0.5) m.steps_per_m = m.contact_onsets / m.com_travel_m;
   if (!clearances.empty()) {
-    std::sort(clearances.begin(), clearances.end());
-    const size_t k = clearances.size();
-    m.swing_clearance_cm =
-        k % 2 ? clearances[k / 2] : 0.5 * (clearances[k / 2 - 1] + clearances[k / 2]);
+    m.swing_clearance_cm = Median(clearances);
   }
   if (move_start >= 0 && first_lift >= 0) {
     m.first_step_s = (first_lift - move_start) / RigClip::kFps;
@@ -139,6 +136,17 @@ double MovingSpeed(const std::vector<Eigen::Vector3d>& com) {
     ++count;
   }
   return count ? sum / count : 0;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t k = v.size();
+  return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
+
+double HeadingDifferenceDegrees(double a, double b) {
+  return std::abs(std::remainder(a - b, 2 * M_PI)) * 180 / M_PI;
 }
 
 }  // namespace poise

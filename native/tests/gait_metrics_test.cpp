@@ -156,3 +156,18 @@ TEST(GaitContacts, AFootIsInContactOnlyWhenLowInThisFrameAndTheNext) {
 
 }  // namespace
 }  // namespace poise
+
+namespace poise {
+namespace {
+
+TEST(GaitStatistics, MedianAndHeadingDifferenceByHand) {
+  EXPECT_EQ(Median({3, 1, 2}), 2);
+  EXPECT_EQ(Median({4, 1, 3, 2}), 2.5);
+  EXPECT_TRUE(std::isnan(Median({})));
+  EXPECT_NEAR(HeadingDifferenceDegrees(0.1, -0.1), 0.2 * 180 / M_PI, 1e-12);
+  EXPECT_NEAR(HeadingDifferenceDegrees(M_PI - 0.1, -M_PI + 0.1), 0.2 * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(HeadingDifferenceDegrees(5 * M_PI, 0), 180, 1e-9);
+}
+
+}  // namespace
+}  // namespace poise

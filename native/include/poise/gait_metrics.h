@@ -61,4 +61,12 @@ GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>
 // faster than GaitMeasures::kMovingSpeed (0 when it never does).
 double MovingSpeed(const std::vector<Eigen::Vector3d>& com);
 
+// The median of `values` (the mean of the two middle ones for an even
+// count; NaN when empty). Used for every median the gait figures report.
+double Median(std::vector<double> values);
+
+// The absolute difference of two headings (radians), wrapped to [0, 180]
+// degrees: how far a body faces from where it should.
+double HeadingDifferenceDegrees(double a, double b);
+
 }  // namespace poise

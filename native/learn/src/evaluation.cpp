@@ -201,11 +201,11 @@ ClipScore ScoreClip(const Method& method, const std::string& path, EvalSetting s
   std::vector<double> errors;
   const size_t n = std::min(generated.poses.size(), truth.poses.size());
   for (size_t f = 0; f < n; ++f) {
-    errors.push_back(std::abs(std::remainder(HeadingOf(generated.poses[f].local_rotations[kHips]) -
-                                                 HeadingOf(truth.poses[f].local_rotations[kHips]),
-                                             2 * M_PI)) *
-                     180 / M_PI);
+    errors.push_back(HeadingDifferenceDegrees(HeadingOf(generated.poses[f].local_rotations[kHips]),
+                                              HeadingOf(truth.poses[f].local_rotations[kHips])));
   }
+  // The upper median (the middle element for an even count), unlike Median
+  // (gait_metrics.h): the published held-out figures were made this way.
   std::sort(errors.begin(), errors.end());
   s.heading_error_deg = errors.empty() ? 0 : errors[errors.size() / 2];
   return s;

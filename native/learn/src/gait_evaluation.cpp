@@ -18,22 +18,11 @@ namespace {
 constexpr int kWalkWindow = 90, kRunWindow = 45, kHop = 15;  // frames
 constexpr double kBinWidth = 0.2;                            // m/s
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t k = v.size();
-  return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
-}
-
 RigClip Slice(const RigClip& clip, int begin, int end) {
   RigClip out;
   out.skeleton = clip.skeleton;
   out.poses.assign(clip.poses.begin() + begin, clip.poses.begin() + end);
   return out;
-}
-
-double WrapDegrees(double radians) {
-  return std::abs(std::remainder(radians, 2 * M_PI)) * 180 / M_PI;
 }
 
 }  // namespace
@@ -229,8 +218,8 @@ std::vector<PathScore> EvaluatePathSuite(std::shared_ptr<const Model> model,
       s.com_low_mean_cm += 100 * low / own.size();
       s.com_low_max_cm = std::max(s.com_low_max_cm, 100 * low);
       if (path.facing) {
-        heading_errors.push_back(
-            WrapDegrees(HeadingOf(clip.poses[f].local_rotations[kHips]) - sampled.headings[f]));
+        heading_errors.push_back(HeadingDifferenceDegrees(
+            HeadingOf(clip.poses[f].local_rotations[kHips]), sampled.headings[f]));
       }
     }
     if (path.facing) s.heading_error_deg = Median(heading_errors);
