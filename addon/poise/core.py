@@ -307,8 +307,8 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
 
     return BakeJob(t0=t0, armature=armature, empty=empty, rest=rest, model=model, fps=fps,
                    start=start, end=end, count=count, count30=count30, matrix=matrix,
-                   com30=com30, headings=headings, seed_root=seed_root, seed_rot=seed_rot,
-                   foot_locking=foot_locking)
+                   com_world=com_world, com30=com30, headings=headings, seed_root=seed_root,
+                   seed_rot=seed_rot, foot_locking=foot_locking)
 
 
 def finish_bake(context, job, report=print_report):
@@ -323,7 +323,8 @@ def finish_bake(context, job, report=print_report):
     t0, fps, start, end, count, count30, matrix, headings = (
         job.t0, job.fps, job.start, job.end, job.count, job.count30, job.matrix, job.headings)
     frames = np.arange(start, end + 1, dtype=float)
-    if count30 == count and abs(fps - RIG_FPS) < 1e-9:
+    at_30 = count30 == count and abs(fps - RIG_FPS) < 1e-9  # scene frames are the 30 fps samples
+    if at_30:
         root, rotations = result["root"], result["rotations"]
     else:
         root, rotations = module.resample(result["root"], result["rotations"],
@@ -345,8 +346,10 @@ def finish_bake(context, job, report=print_report):
             action_io.write_fcurve(action, '["%s"]' % prop, 0, frames,
                                    contacts[:, side].astype(float), "Poise contacts",
                                    constant=True)
-        # Quality of what will be shown, at the scene frames.
-        target = action_io.sample_world_location(scene, empty, frames)
+        # Quality of what will be shown, at the scene frames (at 30 fps the
+        # samples the bake read already).
+        target = (job.com_world if at_30
+                  else action_io.sample_world_location(scene, empty, frames))
         com = _to_world(matrix, module.center_of_mass(rest.offsets, rest.end_offsets, root,
                                                       rotations))
         com_mean, com_max = quality.com_error_cm(com, target)

@@ -59,10 +59,12 @@ PoseNetworkRuntime::PoseNetworkRuntime(const Model& model)
   }
   const int local = static_cast<int>(local_channels_.size());
   const int dependent = static_cast<int>(dependent_channels_.size());
-  auto values = [&](const char* name) { return model.tensor(name).values; };
+  auto values = [&](const char* name) -> const std::vector<float>& {
+    return model.tensor(name).values;
+  };
 
   // Conv1d weights [out][in][k] -> [k * in + i][out], split by input channel kind.
-  const std::vector<float> w0 = values("conv0.weight");
+  const std::vector<float>& w0 = values("conv0.weight");
   conv0_local_.resize(static_cast<size_t>(k) * local * c0);
   conv0_dependent_.resize(static_cast<size_t>(k) * dependent * c0);
   for (int o = 0; o < c0; ++o) {
@@ -78,7 +80,7 @@ PoseNetworkRuntime::PoseNetworkRuntime(const Model& model)
     }
   }
   auto conv = [&](const char* name, int in, int out, std::vector<float>* to) {
-    const std::vector<float> w = values(name);
+    const std::vector<float>& w = values(name);
     to->resize(static_cast<size_t>(k) * in * out);
     for (int o = 0; o < out; ++o)
       for (int i = 0; i < in; ++i)
@@ -90,7 +92,7 @@ PoseNetworkRuntime::PoseNetworkRuntime(const Model& model)
   conv("conv2.weight", c1, c2, &conv2_);
   // fc0 reads LibTorch's flattened [channel][position] trunk; ours is
   // [position][channel], then the control inputs.
-  const std::vector<float> f0 = values("fc0.weight");
+  const std::vector<float>& f0 = values("fc0.weight");
   fc0_.resize(static_cast<size_t>(features) * s.hidden);
   for (int h = 0; h < s.hidden; ++h) {
     for (int l = 0; l < length; ++l)
@@ -100,7 +102,7 @@ PoseNetworkRuntime::PoseNetworkRuntime(const Model& model)
     for (int j = c2 * length; j < features; ++j)
       fc0_[static_cast<size_t>(j) * s.hidden + h] = f0[static_cast<size_t>(h) * features + j];
   }
-  const std::vector<float> f1 = values("fc1.weight");
+  const std::vector<float>& f1 = values("fc1.weight");
   fc1_.resize(static_cast<size_t>(s.hidden) * s.output_size);
   for (int o = 0; o < s.output_size; ++o)
     for (int h = 0; h < s.hidden; ++h)
