@@ -40,9 +40,9 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::IsMember({"cm", "m"}));
   app->add_flag("--foot-locking", a->foot_locking,
                 "pin planted feet with leg IK (experimental: see docs/results.md)");
-  app->add_flag("--foot-planting", a->foot_planting,
-                "hold feet in contact with the floor still, afterwards (experimental: see "
-                "docs/results.md)");
+  app->add_flag("--foot-planting,!--no-foot-planting", a->foot_planting,
+                "hold feet in contact with the floor still, afterwards (on by default, as in a "
+                "bake; --no-foot-planting turns it off)");
   app->add_option("--smoothing", a->smoothing,
                   "Gaussian smoothing of the result, in frames (default 1.5; 0: off; not with "
                   "--teacher)")
