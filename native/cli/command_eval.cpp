@@ -164,21 +164,26 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            methods.push_back(MakeModelMethod(model, "poise network facing", network));
          }
          if (a->ablations) {
-           GeneratorOptions lock;
+           // Each ablation changes one thing of what the first method runs.
+           GeneratorOptions lock = base;
            lock.foot_locking = true;
            methods.push_back(MakeModelMethod(model, methods[0]->name() + " +foot-lock", lock));
-           GeneratorOptions raw;
+           GeneratorOptions raw = base;
            raw.com_correction = 0;
            raw.smoothing_frames = 0;
+           raw.foot_planting = false;
            methods.push_back(MakeModelMethod(model, methods[0]->name() + " raw network", raw));
-           GeneratorOptions unsmoothed;
+           GeneratorOptions unsmoothed = base;
            unsmoothed.smoothing_frames = 0;
            methods.push_back(
                MakeModelMethod(model, methods[0]->name() + " unsmoothed", unsmoothed));
-           GeneratorOptions planted;
-           planted.foot_planting = true;
-           methods.push_back(MakeModelMethod(model, methods[0]->name() + " +foot-plant", planted));
-           GeneratorOptions fed_back;
+           GeneratorOptions planted = base;
+           planted.foot_planting = !base.foot_planting;
+           methods.push_back(MakeModelMethod(
+               model,
+               methods[0]->name() + (planted.foot_planting ? " +foot-plant" : " no foot-plant"),
+               planted));
+           GeneratorOptions fed_back = base;
            fed_back.constrain_history = true;
            methods.push_back(
                MakeModelMethod(model, methods[0]->name() + " constrained history", fed_back));
@@ -189,9 +194,10 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            // comparison is of the networks; its raw output is measured too.
            auto paper = Model::Load(a->paper_model);
            methods.push_back(MakeModelMethod(paper, "paper", base));
-           GeneratorOptions raw;
+           GeneratorOptions raw = base;
            raw.com_correction = 0;
            raw.smoothing_frames = 0;
+           raw.foot_planting = false;
            methods.push_back(MakeModelMethod(paper, "paper raw network", raw));
          }
          if (!a->baseline_data.empty()) {
