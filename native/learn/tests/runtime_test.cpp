@@ -62,43 +62,43 @@ float MaxDifference(const std::vector<float>& a, const std::vector<float>& b) {
   return d;
 }
 
+// The runtime's whole network against LibTorch's on `trials` random inputs:
+// the largest output difference, and the largest output (to know the
+// comparison means something).
+struct Comparison {
+  float worst = 0, scale = 0;
+};
+Comparison CompareWithLibTorch(const Model& model, int trials, unsigned seed) {
+  TorchReference reference(model);
+  NetworkWorkspace workspace(model.runtime());
+  const FeatureLayout& layout = model.layout();
+  std::mt19937 rng(seed);
+  Comparison c;
+  std::vector<float> fast(layout.output_size()), torch_out(layout.output_size());
+  for (int trial = 0; trial < trials; ++trial) {
+    const auto history = Random(static_cast<size_t>(layout.history) * layout.pose_size(), &rng);
+    const auto control = Random(layout.com_size(), &rng);
+    model.runtime().Run(history.data(), control.data(), fast.data(), &workspace);
+    reference.Run(history.data(), control.data(), torch_out.data());
+    c.worst = std::max(c.worst, MaxDifference(fast, torch_out));
+    for (float v : torch_out) c.scale = std::max(c.scale, std::abs(v));
+  }
+  return c;
+}
+
 TEST(NetworkRuntime, MatchesLibTorchOnRandomInputsForEveryPreset) {
   for (Preset preset : {Preset::kPaper, Preset::kPoise}) {
-    const auto model = RandomModel(preset, 11);
-    TorchReference reference(*model);
-    NetworkWorkspace workspace(model->runtime());
-    const FeatureLayout& layout = model->layout();
-    std::mt19937 rng(5);
-    float worst = 0, scale = 0;
-    for (int trial = 0; trial < 20; ++trial) {
-      const auto history = Random(static_cast<size_t>(layout.history) * layout.pose_size(), &rng);
-      const auto control = Random(layout.com_size(), &rng);
-      std::vector<float> fast(layout.output_size()), torch_out(layout.output_size());
-      model->runtime().Run(history.data(), control.data(), fast.data(), &workspace);
-      reference.Run(history.data(), control.data(), torch_out.data());
-      worst = std::max(worst, MaxDifference(fast, torch_out));
-      for (float v : torch_out) scale = std::max(scale, std::abs(v));
-    }
-    EXPECT_LT(worst, 1e-4) << PresetName(preset);
-    EXPECT_GT(scale, 0.5) << "outputs too small to compare";  // the comparison means something
+    const Comparison c = CompareWithLibTorch(*RandomModel(preset, 11), 20, 5);
+    EXPECT_LT(c.worst, 1e-4) << PresetName(preset);
+    EXPECT_GT(c.scale, 0.5) << "outputs too small to compare";
   }
 }
 
 TEST(NetworkRuntime, ShippedModelsMatchLibTorch) {
   for (const char* path : {POISE_SHIPPED_MODEL, POISE_PAPER_MODEL}) {
-    const auto model = Model::Load(path);
-    TorchReference reference(*model);
-    NetworkWorkspace workspace(model->runtime());
-    const FeatureLayout& layout = model->layout();
-    std::mt19937 rng(9);
-    for (int trial = 0; trial < 5; ++trial) {
-      const auto history = Random(static_cast<size_t>(layout.history) * layout.pose_size(), &rng);
-      const auto control = Random(layout.com_size(), &rng);
-      std::vector<float> fast(layout.output_size()), torch_out(layout.output_size());
-      model->runtime().Run(history.data(), control.data(), fast.data(), &workspace);
-      reference.Run(history.data(), control.data(), torch_out.data());
-      EXPECT_LT(MaxDifference(fast, torch_out), 1e-4) << path;
-    }
+    const Comparison c = CompareWithLibTorch(*Model::Load(path), 5, 9);
+    EXPECT_LT(c.worst, 1e-4) << path;
+    EXPECT_GT(c.scale, 0.1) << path;
   }
 }
 
