@@ -74,6 +74,11 @@ install(TARGETS poise RUNTIME DESTINATION bin)
 
 add_executable(poise_bench_bvh bench/bench_bvh_parse.cpp)
 target_link_libraries(poise_bench_bvh PRIVATE poise_core)
+add_executable(poise_bench_kernels bench/bench_kernels.cpp)
+target_link_libraries(poise_bench_kernels PRIVATE poise_core)
+target_include_directories(poise_bench_kernels PRIVATE src)
+target_compile_definitions(poise_bench_kernels PRIVATE
+  POISE_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
 
 if(POISE_WITH_TESTS)
   add_subdirectory(tests)

@@ -67,13 +67,14 @@ __attribute__((always_inline)) inline void Product(const float* __restrict w,
 }
 
 // One instantiation per instruction set, blocked for its register file
-// (measured on the shipped network's layers: AVX-512 6 x 32 against 4 x 32:
-// 42.8 against 53.4 us a step; AVX2 3 x 32).
+// (measured on the shipped network's layers, bench/bench_kernels.cpp:
+// AVX-512 6 x 32 against 4 x 32: 42.8 against 53.4 us a step; AVX2 3 x 32;
+// SSE2, 16 registers, 4 x 8 against 4 x 16: 468 against 890 us).
 using Kernel = void (*)(const float*, const float*, int, int, const float*, int, int, float*);
 
 void ProductBaseline(const float* w, const float* b, int m, int k, const float* x, int s, int n,
                      float* o) {
-  Product<4, 16, 2, 16, 16>(w, b, m, k, x, s, n, o);
+  Product<4, 8, 2, 8, 16>(w, b, m, k, x, s, n, o);
 }
 
 struct Choice {
