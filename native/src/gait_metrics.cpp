@@ -18,10 +18,8 @@ std::vector<RigGlobalPose> Globals(const RigClip& clip) {
 
 double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
-}  // namespace
-
-std::vector<std::array<bool, 2>> GaitContacts(const RigClip& clip, double floor) {
-  const auto g = Globals(clip);
+// GaitContacts from the clip's global poses.
+std::vector<std::array<bool, 2>> ContactsOf(const std::vector<RigGlobalPose>& g, double floor) {
   const size_t n = g.size();
   std::vector<std::array<bool, 2>> out(n, {false, false});
   for (size_t f = 0; f < n; ++f) {
@@ -36,6 +34,12 @@ std::vector<std::array<bool, 2>> GaitContacts(const RigClip& clip, double floor)
   return out;
 }
 
+}  // namespace
+
+std::vector<std::array<bool, 2>> GaitContacts(const RigClip& clip, double floor) {
+  return ContactsOf(Globals(clip), floor);
+}
+
 GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>* com_in,
                          double floor) {
   GaitMeasures m;
@@ -43,7 +47,7 @@ GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>
   m.frames = n;
   if (n < 2) return m;
   const auto g = Globals(clip);
-  const auto contacts = GaitContacts(clip, floor);
+  const auto contacts = ContactsOf(g, floor);
   const std::vector<Eigen::Vector3d> own =
       com_in ? std::vector<Eigen::Vector3d>{} : CenterOfMassTrack(clip);
   const std::vector<Eigen::Vector3d>& com = com_in ? *com_in : own;
