@@ -117,6 +117,14 @@ def find_rig(obj):
     return None, None
 
 
+def _select_only(context, obj):
+    """Selects `obj` alone and makes it active, as Blender's add operators do."""
+    for other in context.view_layer.objects:
+        other.select_set(False)
+    obj.select_set(True)
+    context.view_layer.objects.active = obj
+
+
 def _link(armature, empty):
     armature.poise.role = 'RIG'
     armature.poise.com_empty = empty
@@ -176,10 +184,7 @@ def add_com_rig(context, model_path="", name="PoiseRig", report=print_report):
     empty = _new_com_empty(context, name + "_COM")
     empty.location = tuple(cursor + com)
     _link(armature, empty)
-    for obj in context.view_layer.objects:
-        obj.select_set(False)
-    empty.select_set(True)
-    context.view_layer.objects.active = empty
+    _select_only(context, empty)
     report('INFO', "Added %s and %s: animate the empty's location, then Bake"
            % (armature.name, empty.name))
     return armature, empty
@@ -618,10 +623,7 @@ def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene
     armature.poise.role = 'RIG'
     if update_scene_range:
         scene.frame_end = int(frames[-1])
-    for obj in context.view_layer.objects:
-        obj.select_set(False)
-    armature.select_set(True)
-    context.view_layer.objects.active = armature
+    _select_only(context, armature)
     report('INFO', "Imported %s (%s): %d frames" % (filepath, clip["family"], count))
     if on_floor and abs(clip["floor_shift_m"]) >= 0.005:
         report('INFO', "Put on the floor: moved %s by %.1f cm (its feet were %s it)"
