@@ -23,6 +23,7 @@ add_library(poise_core STATIC
   src/keyed_path.cpp
   src/leg_ik.cpp
   src/com_constraint.cpp
+  src/contacts.cpp
   src/foot_planting.cpp
   src/footstep_plan.cpp
   src/foot_lock.cpp

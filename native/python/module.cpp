@@ -278,9 +278,8 @@ py::dict Generate(
   py::dict out;
   out["root"] = root;
   out["rotations"] = rotations;
-  // The contacts the bake held (the footstep plan's stances), else those the
-  // gait measures see.
-  out["contacts"] = ContactsArray(stats.planted.empty() ? GaitContacts(clip) : stats.planted);
+  // The contacts the bake held (GeneratorStats::planted, contacts.h).
+  out["contacts"] = ContactsArray(stats.planted);
   // 30 fps frames where a foot that should stand could not reach the floor.
   out["unreached_frames"] = stats.unreached_frames;
   py::dict gait = GaitDict(MeasureGait(clip));

@@ -36,6 +36,7 @@ double LowestPointSpeed(const std::vector<RigGlobalPose>& g, int foot, int f) {
 }
 
 std::vector<Contact> FindContacts(const std::vector<RigGlobalPose>& g, int side,
+                                  const std::vector<std::array<bool, 2>>& detected,
                                   const std::vector<Eigen::Vector2d>& contacts,
                                   const FootPlantingOptions& o) {
   const int foot = side == 0 ? kLeftFoot : kRightFoot;
@@ -44,9 +45,9 @@ std::vector<Contact> FindContacts(const std::vector<RigGlobalPose>& g, int side,
   std::vector<char> in(n);
   for (int f = 0; f < n; ++f) {
     speed[f] = LowestPointSpeed(g, foot, f);
-    const bool low = LowestFootPointHeight(g[f], foot) < o.contact_height;
-    const bool said = !contacts.empty() && contacts[f][side] > 0.5;
-    in[f] = low && (speed[f] < o.contact_speed || said);
+    const bool said = !contacts.empty() && contacts[f][side] > 0.5 &&
+                      LowestFootPointHeight(g[f], foot) < o.contact.height;
+    in[f] = detected[f][side] || said;
   }
   // Close short gaps between two contact frames.
   for (int f = 0; f < n;) {
@@ -147,10 +148,13 @@ FootPlantingStats PlantFootContacts(RigClip* clip, const std::vector<Eigen::Vect
     Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
   };
   std::vector<std::array<Hold, 2>> holds(n);
+  const std::vector<std::array<bool, 2>> detected = DetectFootContacts(g, options.contact);
+  stats.held.assign(n, {false, false});
   for (int side = 0; side < 2; ++side) {
-    const std::vector<Contact> found = FindContacts(g, side, contacts, options);
+    const std::vector<Contact> found = FindContacts(g, side, detected, contacts, options);
     stats.contacts += static_cast<int>(found.size());
     for (const Contact& c : found) {
+      for (int f = c.begin; f < c.end; ++f) stats.held[f][side] = true;
       const int from = std::max(0, c.begin - options.blend_frames);
       const int to = std::min(n, c.end + options.blend_frames);
       for (int f = from; f < to; ++f) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "poise/contacts.h"
 #include "poise/kinematics.h"
 
 namespace poise {
@@ -114,31 +115,13 @@ std::vector<double> GaitPhaseRate(const std::vector<double>& phase) {
   return rate;
 }
 
-namespace {
-
-constexpr double kContactHeight = 0.04;  // m above the floor
-constexpr double kContactSpeed = 0.5;    // m/s
-
-}  // namespace
-
 std::vector<std::array<float, 2>> FootContacts(const RigClip& clip) {
-  std::vector<std::array<float, 2>> contacts(clip.poses.size(), {0.f, 0.f});
   std::vector<RigGlobalPose> g(clip.poses.size());
   for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(clip.skeleton, clip.poses[f], &g[f]);
-  for (size_t f = 0; f < g.size(); ++f) {
-    const size_t prev = f > 0 ? f - 1 : f, next = f + 1 < g.size() ? f + 1 : f;
-    for (int side = 0; side < 2; ++side) {
-      const int foot = side == 0 ? kLeftFoot : kRightFoot;
-      bool planted = false;
-      for (FootPoint point : {FootPoint::kAnkle, FootPoint::kToe}) {
-        auto at = [&](size_t i) { return FootPointPosition(g[i], foot, point); };
-        const Eigen::Vector3d p = at(f);
-        const Eigen::Vector3d v =
-            (at(next) - at(prev)) * (RigClip::kFps / std::max<size_t>(1, next - prev));
-        if (p.z() < kContactHeight && std::hypot(v.x(), v.y()) < kContactSpeed) planted = true;
-      }
-      contacts[f][side] = planted ? 1.f : 0.f;
-    }
+  const std::vector<std::array<bool, 2>> detected = DetectFootContacts(g);
+  std::vector<std::array<float, 2>> contacts(detected.size());
+  for (size_t f = 0; f < detected.size(); ++f) {
+    contacts[f] = {detected[f][0] ? 1.f : 0.f, detected[f][1] ? 1.f : 0.f};
   }
   return contacts;
 }

@@ -5,6 +5,7 @@
 
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
+#include "poise/contacts.h"
 #include "poise/foot_planting.h"
 #include "poise/footstep_plan.h"
 #include "poise/gait_phase.h"
@@ -264,7 +265,12 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
       out_stats->planted = plan.planted;
     }
   } else if (options.foot_planting) {
-    PlantFootContacts(&out, contacts);
+    FootPlantingStats planting = PlantFootContacts(&out, contacts);
+    if (out_stats) out_stats->planted = std::move(planting.held);
+  } else if (out_stats) {
+    std::vector<RigGlobalPose> g(out.poses.size());
+    for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(out.skeleton, out.poses[f], &g[f]);
+    out_stats->planted = DetectFootContacts(g);
   }
   return out.poses;
 }

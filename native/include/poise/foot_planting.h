@@ -2,10 +2,10 @@
 //
 // Works on a whole clip, so both ends of every contact are known (a bake, or
 // `poise generate`, has the whole path):
-//  - a foot is in contact on the frames where its lowest point (ankle or toe
-//    tip) is within `contact_height` of the floor (z = 0) and it is slow: its
-//    lowest point moves slower than `contact_speed`, or the model's contact
-//    output for that frame (optional) is above one half;
+//  - a foot is in contact on the frames where contacts.h's rule says so
+//    (`contact`: a foot point near the floor, z = 0, and slow), or where its
+//    lowest point is that near the floor and the model's contact output for
+//    that frame (optional) is above one half;
 //  - gaps of up to `max_gap` frames inside a contact are closed; a contact
 //    that starts within `max_tap_frames` of the previous one of that foot,
 //    its lowest point within `max_tap_distance` of where that one's stood,
@@ -27,15 +27,16 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
+#include "poise/contacts.h"
 #include "poise/rig.h"
 
 namespace poise {
 
 struct FootPlantingOptions {
-  double contact_height = 0.04;  // m, lowest foot point above the floor
-  double contact_speed = 0.35;   // m/s, horizontal speed of the lowest foot point
+  ContactRule contact;  // contacts.h's, shared with the data set's labels
   int max_gap = 2;               // frames
   int min_contact_frames = 4;
   int blend_frames = 4;
@@ -45,6 +46,9 @@ struct FootPlantingOptions {
 
 struct FootPlantingStats {
   int contacts = 0;  // both feet
+  // Per frame, left and right: inside a contact that planting held (the
+  // bake's contact F-curves when footsteps are off).
+  std::vector<std::array<bool, 2>> held;
 };
 
 // Plants the feet of `clip` in place. `contacts` is empty or holds one

@@ -43,9 +43,8 @@ std::vector<double> GaitPhase(const std::vector<std::array<float, 2>>& contacts)
 // the last frame repeats the one before).
 std::vector<double> GaitPhaseRate(const std::vector<double>& phase);
 
-// Contact labels, what the phase is labelled from: a foot is planted when
-// its lowest point (ankle or toe) is within 4 cm of the floor and moves
-// slower than 0.5 m/s.
+// Contact labels, what the phase is labelled from: contacts.h's rule (a
+// foot point within 4 cm of the floor moving slower than 0.5 m/s), 1 or 0.
 std::vector<std::array<float, 2>> FootContacts(const RigClip& clip);
 
 }  // namespace poise

@@ -148,8 +148,10 @@ struct GeneratorStats {
   // planted foot could not reach the floor (the COM above the legs' reach).
   int steps = 0;
   std::vector<int> unreached_frames;
-  // The contacts the bake held: per frame, left and right planted by the
-  // footstep plan (empty without it). What the add-on's contact F-curves show.
+  // The contacts the bake held, per frame, left and right (GenerateMotion):
+  // the footstep plan's stances; with footsteps off, those foot planting
+  // held; with both off, contacts.h's rule on the generated poses. What the
+  // add-on's contact F-curves show.
   std::vector<std::array<bool, 2>> planted;
 };
 
