@@ -6,6 +6,7 @@
 #include <string>
 
 #include "poise/center_of_mass.h"
+#include "poise/contacts.h"
 #include "poise/gait_metrics.h"
 #include "poise/gait_phase.h"
 #include "poise/leg_ik.h"
@@ -171,14 +172,20 @@ FootstepPlan PlanFootsteps(const std::vector<Eigen::Vector3d>& com,
   // A stance can only end once the clip has frames beyond it.
   const double horizon = (n - 1) + max_swing;
 
+  std::array<bool, 2> airborne_start{false, false};
   for (int side = 0; side < 2; ++side) {
     const int foot = side == 0 ? kLeftFoot : kRightFoot;
     std::vector<FootStance>& stances = plan.stances[side];
+    // A start foot off the floor (a bake continuing a walk mid-step) is not
+    // dropped onto it: it stays where it is for the first frame, then swings
+    // to its next foothold (or, when none comes, sets down under itself).
     FootStance first;
     first.begin = 0;
     first.end = n;
     first.ankle = start.joint_positions[foot];
-    first.ankle.z() -= LowestFootPointHeight(start, foot);
+    const double start_height = LowestFootPointHeight(start, foot);
+    airborne_start[side] = start_height >= ContactRule{}.height;
+    if (!airborne_start[side]) first.ankle.z() -= start_height;
     first.rotation = start.rotations[foot];
     stances.push_back(first);
     // Touch-downs: left on whole phases, right on halves, after the start.
@@ -190,7 +197,8 @@ FootstepPlan PlanFootsteps(const std::vector<Eigen::Vector3d>& com,
       const int touch_frame = static_cast<int>(std::ceil(touch - 1e-9));
       const double v_touch = at_frame(speed, touch);
       int lift = static_cast<int>(std::ceil(frame_of(value - swing_fraction(v_touch)) - 1e-9));
-      lift = std::max(lift, touch_frame - max_swing);
+      const bool from_the_air = stances.size() == 1 && airborne_start[side];
+      lift = from_the_air ? 1 : std::max(lift, touch_frame - max_swing);
       lift = std::min(lift, touch_frame - 2);
       lift = std::max(lift, stances.back().begin + 1);
       if (lift >= n) break;  // the clip ends before this foot lifts
@@ -226,6 +234,13 @@ FootstepPlan PlanFootsteps(const std::vector<Eigen::Vector3d>& com,
       s.ankle = Eigen::Vector3d(c.x() + turned.x(), c.y() + turned.y(), body.ankle_height);
       s.rotation = (yaw * body.foot_rotation[side]).normalized();
       stances.push_back(s);
+    }
+    if (airborne_start[side] && stances.size() == 1 && n > 2) {
+      FootStance down = first;
+      down.begin = std::min(n - 1, max_swing / 2 + 1);
+      down.ankle.z() -= start_height;
+      stances.front().end = 1;
+      stances.push_back(down);
     }
   }
 
@@ -275,7 +290,8 @@ FootstepPlan PlanFootsteps(const std::vector<Eigen::Vector3d>& com,
     }
   }
 
-  // Per-frame targets: stances held, swings interpolated.
+  // Per-frame targets: stances held, swings interpolated; a start foot off
+  // the floor is not planted.
   plan.ankle.resize(n);
   plan.rotation.resize(n);
   plan.planted.resize(n);
@@ -288,7 +304,7 @@ FootstepPlan PlanFootsteps(const std::vector<Eigen::Vector3d>& com,
       if (f < s.end || k + 1 == stances.size()) {
         plan.ankle[f][side] = s.ankle;
         plan.rotation[f][side] = s.rotation;
-        plan.planted[f][side] = true;
+        plan.planted[f][side] = !(k == 0 && airborne_start[side]);
         continue;
       }
       const FootStance& next = stances[k + 1];

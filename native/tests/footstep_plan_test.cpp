@@ -175,6 +175,49 @@ TEST(FootstepPlan, SettlesInDoubleStanceWhenThePathStops) {
   EXPECT_EQ(still.stats.steps, 0);
 }
 
+TEST(FootstepPlan, StartsAFootOffTheFloorFromWhereItIs) {
+  // A bake that continues a walk starts mid-step: the left foot 10 cm up.
+  // The plan must not drop it onto the floor on the first frame (a jump at
+  // the seam) but carry it from where it is to its foothold.
+  const RigSkeleton skeleton = DefaultRigSkeleton();
+  const RigPose standing = Standing(skeleton);
+  const FootstepBody body = FootstepBodyOf(skeleton, standing);
+  RigPose start = standing;
+  const RigGlobalPose stood = ForwardKinematics(skeleton, standing);
+  SolveLegIk(skeleton, kLeftUpLeg, stood.joint_positions[kLeftFoot] + V(0, 0, 0.10), &start);
+  const RigGlobalPose g = ForwardKinematics(skeleton, start);
+  ASSERT_NEAR(g.joint_positions[kLeftFoot].z() - stood.joint_positions[kLeftFoot].z(), 0.10, 1e-6);
+  const V com0 = CenterOfMass(skeleton, start);
+  // Standing still (the path stops where the last bake ended) and walking on
+  // at 1 m/s; a clock at 0.8 cycles has the left foot's touch-down next.
+  const std::vector<V> still(60, com0);
+  std::vector<V> walk;
+  for (int f = 0; f < 60; ++f) walk.push_back(com0 + V(0, -1.0 * f / RigClip::kFps, 0));
+  for (const std::vector<V>* path : std::vector<const std::vector<V>*>{&still, &walk}) {
+    const FootstepPlan plan =
+        PlanFootsteps(*path, std::vector<double>(path->size(), 0.0), g, 0.8, body);
+    EXPECT_NEAR((plan.ankle[0][0] - g.joint_positions[kLeftFoot]).norm(), 0, 1e-9)
+        << "the first frame keeps the raised foot";
+    EXPECT_FALSE(plan.planted[0][0]) << "a foot in the air is not planted";
+    EXPECT_TRUE(plan.planted[0][1]);
+    int landed = -1;
+    for (int f = 0; f < 60 && landed < 0; ++f) {
+      if (plan.planted[f][0]) landed = f;
+    }
+    ASSERT_GE(landed, 2);
+    EXPECT_LE(landed, 16) << "it lands within about half a second";
+    EXPECT_NEAR(plan.ankle[landed][0].z(), body.ankle_height, 1e-9) << "on the floor";
+    if (path == &still) {
+      // Set down about where it is, without a jump: the 10 cm over no fewer
+      // than 5 frames (a minimum-jerk move peaks at 1.9 x its mean speed).
+      EXPECT_LT((plan.ankle[landed][0] - g.joint_positions[kLeftFoot]).head<2>().norm(), 0.02);
+      for (int f = 1; f <= landed; ++f) {
+        EXPECT_LT((plan.ankle[f][0] - plan.ankle[f - 1][0]).norm(), 0.04) << f;
+      }
+    }
+  }
+}
+
 TEST(FootstepPlan, SidestepsCloseInWithoutCrossing) {
   // Facing -Y (heading 0, the left side towards +X) while the path goes
   // along +X at 1.1 m/s: a sidestep to the left. Every foothold of the left

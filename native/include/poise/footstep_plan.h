@@ -102,7 +102,10 @@ struct FootstepPlan {
 
 // Plans the steps of a path: `com` per frame (world, 30 fps; the path to
 // follow), `headings` per frame (radians about Z, 0 facing -Y), `start` the
-// first frame's pose (its feet are the first footholds) and `start_phase`
+// first frame's pose (its feet on the floor, by contacts.h's height, are the
+// first footholds; a foot above it, as when a bake continues a walk
+// mid-step, starts from where it is, unplanted, and swings to its next
+// foothold or sets down under itself) and `start_phase`
 // the gait clock there (kGaitStandingPhase from standing). Throws
 // std::invalid_argument when the counts differ or the path is empty.
 FootstepPlan PlanFootsteps(const std::vector<Eigen::Vector3d>& com,
