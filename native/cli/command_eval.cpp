@@ -78,9 +78,12 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
                   "and DIR/NAME.csv (per frame: time, COM, both feet's foot points, contacts)");
   app->add_option("--settings", a->settings,
                   "clip settings, comma-separated: teacher, autoregressive, standing, "
-                  "standing-keyed (default: all)")
+                  "standing-keyed, seeded (the clip's first 90 frames as the history, the rest "
+                  "generated, as a bake continues the current action), seeded-standing (the "
+                  "same frames from standing) (default: the first four)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"teacher", "autoregressive", "standing", "standing-keyed"}));
+      ->check(CLI::IsMember({"teacher", "autoregressive", "standing", "standing-keyed", "seeded",
+                             "seeded-standing"}));
   app->add_flag("!--no-foot-planting", a->foot_planting,
                 "run the models without foot planting (as before it was on by default)");
   app->add_flag("--facing", a->facing,
@@ -277,8 +280,7 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
            for (const auto& method : methods) {
              for (const std::string& name : a->settings) {
                EvalSetting setting = EvalSetting::kTeacher;
-               for (EvalSetting s : {EvalSetting::kTeacher, EvalSetting::kAutoregressive,
-                                     EvalSetting::kStanding, EvalSetting::kStandingKeyed}) {
+               for (EvalSetting s : AllEvalSettings()) {
                  if (name == EvalSettingName(s)) setting = s;
                }
                scores.push_back(ScoreClip(*method, files[i], setting));

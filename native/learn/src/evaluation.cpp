@@ -1,5 +1,6 @@
 #include "poise/evaluation.h"
 
+#include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -35,13 +36,19 @@ class ModelMethod : public Method {
                                 EvalSetting setting, int* out_non_finite) const override {
     GeneratorStats stats;
     std::vector<RigPose> out;
+    // The frames before those to generate (the seeded settings' history).
+    const int before = truth.frame_count() - static_cast<int>(com.size());
     std::vector<double> facing = FacingOf(truth);
+    facing.erase(facing.begin(), facing.begin() + std::min<size_t>(before, facing.size()));
     facing.resize(com.size(), facing.empty() ? 0.0 : facing.back());
     const std::vector<double> headings = give_facing_ ? facing : std::vector<double>{};
     if (setting == EvalSetting::kTeacher) {
       out = GenerateTeacherForced(model_, com, truth.poses, options_, &stats);
     } else if (setting == EvalSetting::kAutoregressive) {
       out = GenerateMotion(model_, com, headings, {truth.poses.front()}, options_, {}, &stats);
+    } else if (setting == EvalSetting::kSeeded) {
+      const std::vector<RigPose> history(truth.poses.begin(), truth.poses.begin() + before);
+      out = GenerateMotion(model_, com, headings, history, options_, {}, &stats);
     } else {
       const RigPose start = StandingPoseAt(*model_, com.front(), facing.front());
       out = GenerateMotion(model_, com, headings, {start}, options_, {}, &stats);
@@ -118,11 +125,12 @@ class NearestNeighbourBaseline : public Method {
   std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
                                 EvalSetting setting, int* out_non_finite) const override {
     const bool teacher = setting == EvalSetting::kTeacher;
+    const int before = truth.frame_count() - static_cast<int>(com.size());
     std::vector<RigPose> out;
     Eigen::VectorXf query(kWindowSize);
-    RigPose previous = truth.poses.front();
+    RigPose previous = truth.poses[std::max(0, before - 1)];
     for (int t = 0; t < static_cast<int>(com.size()); ++t) {
-      const RigPose& reference = teacher ? truth.poses[std::max(0, t - 1)] : previous;
+      const RigPose& reference = teacher ? truth.poses[std::max(0, before + t - 1)] : previous;
       const BodyFrame frame = BodyFrameOf(reference);
       ComWindow(com, t, frame, query.data());
       // argmin |k - q|^2 = |k|^2 - 2 k.q (|q|^2 is the same for all).
@@ -162,19 +170,70 @@ const char* EvalSettingName(EvalSetting setting) {
       return "standing";
     case EvalSetting::kStandingKeyed:
       return "standing-keyed";
+    case EvalSetting::kSeeded:
+      return "seeded";
+    case EvalSetting::kSeededStanding:
+      return "seeded-standing";
   }
   return "?";
 }
+
+const std::vector<EvalSetting>& AllEvalSettings() {
+  static const std::vector<EvalSetting> all{
+      EvalSetting::kTeacher,       EvalSetting::kAutoregressive, EvalSetting::kStanding,
+      EvalSetting::kStandingKeyed, EvalSetting::kSeeded,         EvalSetting::kSeededStanding};
+  return all;
+}
+
+int SeedFramesOf(int clip_frames) { return std::min(kSeedFrames, clip_frames / 2); }
 
 std::unique_ptr<Method> MakeNearestNeighbourMethod(const std::vector<std::string>& training_files) {
   return std::make_unique<NearestNeighbourBaseline>(training_files);
 }
 
+namespace {
+
+// ClipScore::seam_step_cm and seam_nearby_step_cm: the history's first
+// `before` poses of `whole` followed by `generated`.
+void SeamSteps(const RigClip& whole, int before, const RigClip& generated, double* seam,
+               double* nearby) {
+  const int first = std::max(0, before - 11);
+  const int last = std::min(before + generated.frame_count(), before + 11);  // exclusive
+  std::vector<RigGlobalPose> joints;
+  for (int f = first; f < last; ++f) {
+    const RigPose& pose = f < before ? whole.poses[f] : generated.poses[f - before];
+    joints.push_back(ForwardKinematics(whole.skeleton, pose));
+  }
+  // step[k]: the largest joint move from frame first + k to first + k + 1.
+  std::vector<double> near;
+  *seam = 0;
+  for (int k = 0; k + 1 < static_cast<int>(joints.size()); ++k) {
+    double step = 0;
+    for (int j = 0; j < kRigJointCount; ++j) {
+      step = std::max(step, 100 * (joints[k + 1].joint_positions[j] - joints[k].joint_positions[j]).norm());
+    }
+    const int to = first + k + 1;  // the frame the step arrives at
+    if (to >= before && to <= before + 2) {
+      *seam = std::max(*seam, step);
+    } else {
+      near.push_back(step);
+    }
+  }
+  *nearby = Median(near);
+}
+
+}  // namespace
+
 ClipScore ScoreClip(const Method& method, const std::string& path, EvalSetting setting) {
   // As in the data set: twist-free, on the floor, and on the body the method
   // animates, so that the COM path asked for is one that body can follow.
   const RigClip loaded = LoadFlooredClip(path);
-  const RigClip truth = ConformToSkeleton(loaded, method.skeleton(loaded));
+  const RigClip whole = ConformToSkeleton(loaded, method.skeleton(loaded));
+  // The seeded settings score the frames after the history only.
+  const bool seeded = setting == EvalSetting::kSeeded || setting == EvalSetting::kSeededStanding;
+  const int before = seeded ? SeedFramesOf(whole.frame_count()) : 0;
+  RigClip truth = whole;
+  truth.poses.erase(truth.poses.begin(), truth.poses.begin() + before);
   const std::vector<Eigen::Vector3d> captured = CenterOfMassTrack(truth);
   const std::vector<Eigen::Vector3d> com =
       setting == EvalSetting::kStandingKeyed ? KeyLikeAnAnimator(captured) : captured;
@@ -186,7 +245,7 @@ ClipScore ScoreClip(const Method& method, const std::string& path, EvalSetting s
   s.frames = truth.frame_count();
   RigClip generated;
   generated.skeleton = truth.skeleton;
-  generated.poses = method.Generate(truth, com, setting, &s.non_finite_frames);
+  generated.poses = method.Generate(whole, com, setting, &s.non_finite_frames);
   s.pose = ComparePoses(generated, truth);
   double mean, max;
   ComTrackingError(generated, com, &mean, &max);
@@ -199,6 +258,7 @@ ClipScore ScoreClip(const Method& method, const std::string& path, EvalSetting s
   s.out_of_distribution_frames = method.OutOfDistribution(generated.poses);
   s.gait = MeasureGait(generated);
   s.gait_truth = MeasureGait(truth);
+  if (setting == EvalSetting::kSeeded) SeamSteps(whole, before, generated, &s.seam_step_cm, &s.seam_nearby_step_cm);
   std::vector<double> errors;
   const size_t n = std::min(generated.poses.size(), truth.poses.size());
   for (size_t f = 0; f < n; ++f) {
@@ -325,7 +385,9 @@ std::string ScoresJson(const std::vector<ClipScore>& scores) {
                    {"out_of_distribution_frames", s.out_of_distribution_frames},
                    {"gait", GaitJson(s.gait)},
                    {"gait_truth", GaitJson(s.gait_truth)},
-                   {"heading_error_deg", s.heading_error_deg}});
+                   {"heading_error_deg", s.heading_error_deg},
+                   {"seam_step_cm", JsonNumber(s.seam_step_cm)},
+                   {"seam_nearby_step_cm", JsonNumber(s.seam_nearby_step_cm)}});
   }
   return all.dump(1);
 }

@@ -183,8 +183,10 @@ class ShiftedTruth : public Method {
   RigSkeleton skeleton(const RigClip& truth) const override { return truth.skeleton; }
   std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
                                 EvalSetting, int* out_non_finite) const override {
-    EXPECT_EQ(com.size(), truth.poses.size());
-    std::vector<RigPose> out = truth.poses;
+    EXPECT_LE(com.size(), truth.poses.size());
+    // The frames asked for: the clip's last com.size() (all but a seeded
+    // setting's history).
+    std::vector<RigPose> out(truth.poses.end() - com.size(), truth.poses.end());
     for (RigPose& p : out) p.root_position += shift_;
     *out_non_finite = 0;
     return out;
@@ -210,6 +212,25 @@ TEST(ScoreClip, ScoresAMethodByHandComputableErrors) {
   const GaitMeasures direct = MeasureGait(truth);
   EXPECT_DOUBLE_EQ(same.gait_truth.skating_cm_s, direct.skating_cm_s);
   EXPECT_EQ(same.gait_truth.contact_onsets, direct.contact_onsets);
+
+  // Seeded: the first half of this 60-frame clip is the history, the rest
+  // is scored (the capture's own rest: no error; its gait measures are those
+  // of the last 30 frames).
+  const ClipScore seeded = ScoreClip(ShiftedTruth({0, 0, 0}), path, EvalSetting::kSeeded);
+  EXPECT_EQ(seeded.setting, "seeded");
+  EXPECT_EQ(seeded.frames, 30);
+  EXPECT_NEAR(seeded.pose.position_cm, 0, 1e-6);
+  EXPECT_NEAR(seeded.com_mean_cm, 0, 1e-6);
+  RigClip rest = truth;
+  rest.poses.erase(rest.poses.begin(), rest.poses.begin() + 30);
+  EXPECT_EQ(seeded.gait_truth.contact_onsets, MeasureGait(rest).contact_onsets);
+  EXPECT_DOUBLE_EQ(seeded.gait_truth.com_travel_m, MeasureGait(rest).com_travel_m);
+  // The seam: the capture's own steps there, against a 10 cm jump.
+  EXPECT_LT(seeded.seam_step_cm, 2 * seeded.seam_nearby_step_cm);
+  const ClipScore jumped = ScoreClip(ShiftedTruth({0.06, 0.08, 0}), path, EvalSetting::kSeeded);
+  EXPECT_GT(jumped.seam_step_cm, 10 - seeded.seam_nearby_step_cm);
+  EXPECT_NEAR(jumped.seam_nearby_step_cm, seeded.seam_nearby_step_cm, 1e-9);
+  EXPECT_TRUE(std::isnan(same.seam_step_cm)) << "only the seeded setting has a seam";
 
   const ClipScore moved = ScoreClip(ShiftedTruth({0.06, 0.08, 0}), path, EvalSetting::kTeacher);
   EXPECT_NEAR(moved.pose.position_cm, 10.0, 1e-6) << "a 6-8-10 cm shift";

@@ -9,7 +9,13 @@
 //   standing:       as a bake runs: from the model's standing pose (facing the
 //                   clip's first heading), on the clip's COM path as captured;
 //   standing-keyed: the same on the COM path keyed the way an animator would
-//                   (keyed_path.h KeyLikeAnAnimator: no step sway).
+//                   (keyed_path.h KeyLikeAnAnimator: no step sway);
+//   seeded:         as a bake continues the current action (the panel's
+//                   Start: Current action): the clip's first kSeedFrames
+//                   poses are the history, generation runs on the rest of
+//                   its captured COM path, and only the rest is scored;
+//   seeded-standing: that rest of the path from the standing pose, the same
+//                   frames scored: what "seeded" is compared with.
 // Besides pose errors, every score has the gait measures (gait_metrics.h) of
 // the generated clip and of the capture.
 // Methods: Poise models of either preset, and a nearest-neighbour baseline
@@ -17,6 +23,7 @@
 // t-20..t+20 in the body frame) is closest.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,8 +35,22 @@
 
 namespace poise {
 
-enum class EvalSetting { kTeacher, kAutoregressive, kStanding, kStandingKeyed };
+enum class EvalSetting {
+  kTeacher,
+  kAutoregressive,
+  kStanding,
+  kStandingKeyed,
+  kSeeded,
+  kSeededStanding
+};
 const char* EvalSettingName(EvalSetting setting);
+// Every setting, in the order above.
+const std::vector<EvalSetting>& AllEvalSettings();
+
+// The seeded settings' history: the bake's own (90 frames, 3 s), or half of
+// a clip shorter than twice that.
+inline constexpr int kSeedFrames = 90;
+int SeedFramesOf(int clip_frames);
 
 struct ClipScore {
   std::string path, category, method, setting;
@@ -42,6 +63,11 @@ struct ClipScore {
   int out_of_distribution_frames = 0;  // some output more than 6 std from the training mean
   GaitMeasures gait, gait_truth;
   double heading_error_deg = 0;  // median Hips heading error against the capture
+  // Seeded settings: the largest per-frame step of any joint (cm) across
+  // the seam (from the history's last frame to the third generated one),
+  // and the median of those largest steps over the 10 frames on either side
+  // of it (the history's and the generated). NaN in the other settings.
+  double seam_step_cm = NAN, seam_nearby_step_cm = NAN;
 };
 
 class NearestNeighbourBaseline;
@@ -52,6 +78,9 @@ class Method {
   virtual ~Method() = default;
   virtual std::string name() const = 0;
   // truth: the clip on the floor (for its first pose and, when teacher, history).
+  // `com` is the path of the frames to generate, the clip's last com.size():
+  // all of them, except in the seeded settings, where the frames before are
+  // the history.
   virtual std::vector<RigPose> Generate(const RigClip& truth,
                                         const std::vector<Eigen::Vector3d>& com,
                                         EvalSetting setting, int* out_non_finite) const = 0;
