@@ -6,6 +6,7 @@
 #include <string>
 
 #include "poise/center_of_mass.h"
+#include "poise/com_constraint.h"
 #include "poise/contacts.h"
 #include "poise/gait_metrics.h"
 #include "poise/gait_phase.h"
@@ -443,6 +444,10 @@ FootstepStats FollowFootsteps(const FootstepPlan& plan, RigClip* clip) {
         pose.local_rotations[foot] =
             (solved.rotations[upleg + 1].conjugate() * rotation[side]).normalized();
       }
+      // A foot never ends below the floor: a target out of reach pitched on
+      // its toes, or a leg drawn towards the network's own, can put the toe
+      // under it (by up to 2 cm, a COM keyed 2 cm above standing).
+      LiftFeetOntoFloor(skeleton, &pose);
       const Eigen::Vector3d gap = com - CenterOfMass(skeleton, pose);
       if (gap.norm() < 5e-4 || round + 1 == kRounds) break;
       pose.root_position += gap;
