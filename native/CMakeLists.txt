@@ -24,6 +24,7 @@ add_library(poise_core STATIC
   src/leg_ik.cpp
   src/com_constraint.cpp
   src/contacts.cpp
+  src/seam_blend.cpp
   src/foot_planting.cpp
   src/footstep_plan.cpp
   src/foot_lock.cpp

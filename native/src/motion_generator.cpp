@@ -13,6 +13,7 @@
 #include "poise/leg_ik.h"
 #include "poise/path_filter.h"
 #include "poise/pose_features.h"
+#include "poise/seam_blend.h"
 
 namespace poise {
 namespace {
@@ -242,6 +243,13 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
   if (out_stats) {
     *out_stats = generator.stats();
     out_stats->clamped_com_frames = control.clamped_frames;
+  }
+  // Continuing a seed (a bake from the current action): no jump at the seam.
+  if (seed.size() >= 2 && !low_frequency) {
+    BlendFromSeed(seed, &out.poses);
+    for (int f = 0; f < std::min(total, kSeamBlendFrames) && options.com_correction > 0; ++f) {
+      ApplyComConstraint(out.skeleton, control.com[f], options.com_correction, &out.poses[f]);
+    }
   }
   if (options.smoothing_frames > 0) out = SmoothClip(out, options.smoothing_frames);
   if (low_frequency) {

@@ -125,6 +125,22 @@ TEST(ShippedModel, WalksASmoothKeyedPathFromStandingWithPlantedSteps) {
   EXPECT_GE(g.lowest_foot_cm, -1);
 }
 
+TEST(ShippedModel, ContinuesACapturedWalkWithoutAJumpAtTheSeam) {
+  // The panel's Start: Current action. Two captured walks, each's first half
+  // the history, the rest generated: across the seam no joint moves more
+  // than 2.5 times as far in a frame as the median of the frames on either
+  // side (measured 1.4 and 2.1 times; without the seam blend the network's
+  // first pose put a hand 4.5 and 6.3 times as far).
+  const auto method = MakeModelMethod(Model::Load(POISE_SHIPPED_MODEL), "poise");
+  for (const char* name : {"002_04_120f.bvh", "wd2_cross_walk_0d_01_60f.bvh"}) {
+    const std::string path = std::string(POISE_FIXTURES_DIR) + "/mocap/" + name;
+    const ClipScore s = ScoreClip(*method, path, EvalSetting::kSeeded);
+    EXPECT_EQ(s.frames, 30);
+    EXPECT_LE(s.seam_step_cm, 2.5 * s.seam_nearby_step_cm) << name;
+    EXPECT_EQ(s.non_finite_frames, 0);
+  }
+}
+
 TEST(ShippedModel, ReadsTheFilteredComTheFacingAndThePhase) {
   const auto model = Model::Load(POISE_SHIPPED_MODEL);
   const FeatureLayout& layout = model->layout();
