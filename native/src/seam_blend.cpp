@@ -14,7 +14,8 @@ void BlendFromSeed(const std::vector<RigPose>& seed, std::vector<RigPose>* poses
   std::array<Eigen::Quaterniond, kRigJointCount> offset;
   for (int j = 0; j < kRigJointCount; ++j) {
     // Where the seed was going: its last rotation, turned on by its last step.
-    const Eigen::Quaterniond step = last.local_rotations[j] * previous.local_rotations[j].conjugate();
+    const Eigen::Quaterniond step =
+        last.local_rotations[j] * previous.local_rotations[j].conjugate();
     const Eigen::Quaterniond expected = (step * last.local_rotations[j]).normalized();
     Eigen::Quaterniond o = expected * first.local_rotations[j].conjugate();
     if (o.w() < 0) o.coeffs() = -o.coeffs();  // the short way round

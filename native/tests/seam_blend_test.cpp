@@ -51,16 +51,20 @@ TEST(BlendFromSeed, StartsWhereTheSeedWasGoingAndFadesOut) {
   // plus the 30 degrees spread over the blend (at most 1.5 x its mean).
   double previous = 10;
   for (int f = 0; f < 20; ++f) {
-    const double angle = 2 * std::atan2(g[f].local_rotations[kLeftForeArm].x(),
-                                        g[f].local_rotations[kLeftForeArm].w()) * 180 / M_PI;
+    const double angle =
+        2 *
+        std::atan2(g[f].local_rotations[kLeftForeArm].x(), g[f].local_rotations[kLeftForeArm].w()) *
+        180 / M_PI;
     EXPECT_LT(std::abs(angle - previous), 2 + 1.5 * 30 / 10.0) << f;
     previous = angle;
   }
   // After the blend, and for the joints that did not jump, the generated
   // motion is untouched.
   for (int f = 10; f < 20; ++f) {
-    EXPECT_LT(Degrees(g[f].local_rotations[kLeftForeArm],
-                      unblended[f].local_rotations[kLeftForeArm]), 1e-9) << f;
+    EXPECT_LT(
+        Degrees(g[f].local_rotations[kLeftForeArm], unblended[f].local_rotations[kLeftForeArm]),
+        1e-9)
+        << f;
   }
   for (int f = 0; f < 20; ++f) {
     EXPECT_LT(Degrees(g[f].local_rotations[kHead], Eigen::Quaterniond::Identity()), 1e-9);
@@ -73,7 +77,8 @@ TEST(BlendFromSeed, LeavesAStartFromStandingAlone) {
   BlendFromSeed({m.seed.back()}, &m.generated);
   for (int f = 0; f < 20; ++f) {
     EXPECT_LT(Degrees(m.generated[f].local_rotations[kLeftForeArm],
-                      unblended[f].local_rotations[kLeftForeArm]), 1e-12);
+                      unblended[f].local_rotations[kLeftForeArm]),
+              1e-12);
   }
   std::vector<RigPose> none;
   BlendFromSeed(m.seed, &none);

@@ -37,7 +37,7 @@ namespace poise {
 
 struct FootPlantingOptions {
   ContactRule contact;  // contacts.h's, shared with the data set's labels
-  int max_gap = 2;               // frames
+  int max_gap = 2;      // frames
   int min_contact_frames = 4;
   int blend_frames = 4;
   int max_tap_frames = 15;         // frames (0.5 s)

@@ -179,9 +179,9 @@ const char* EvalSettingName(EvalSetting setting) {
 }
 
 const std::vector<EvalSetting>& AllEvalSettings() {
-  static const std::vector<EvalSetting> all{
-      EvalSetting::kTeacher,       EvalSetting::kAutoregressive, EvalSetting::kStanding,
-      EvalSetting::kStandingKeyed, EvalSetting::kSeeded,         EvalSetting::kSeededStanding};
+  static const std::vector<EvalSetting> all{EvalSetting::kTeacher,  EvalSetting::kAutoregressive,
+                                            EvalSetting::kStanding, EvalSetting::kStandingKeyed,
+                                            EvalSetting::kSeeded,   EvalSetting::kSeededStanding};
   return all;
 }
 
@@ -210,7 +210,8 @@ void SeamSteps(const RigClip& whole, int before, const RigClip& generated, doubl
   for (int k = 0; k + 1 < static_cast<int>(joints.size()); ++k) {
     double step = 0;
     for (int j = 0; j < kRigJointCount; ++j) {
-      step = std::max(step, 100 * (joints[k + 1].joint_positions[j] - joints[k].joint_positions[j]).norm());
+      step = std::max(
+          step, 100 * (joints[k + 1].joint_positions[j] - joints[k].joint_positions[j]).norm());
     }
     const int to = first + k + 1;  // the frame the step arrives at
     if (to >= before && to <= before + 2) {
@@ -258,7 +259,8 @@ ClipScore ScoreClip(const Method& method, const std::string& path, EvalSetting s
   s.out_of_distribution_frames = method.OutOfDistribution(generated.poses);
   s.gait = MeasureGait(generated);
   s.gait_truth = MeasureGait(truth);
-  if (setting == EvalSetting::kSeeded) SeamSteps(whole, before, generated, &s.seam_step_cm, &s.seam_nearby_step_cm);
+  if (setting == EvalSetting::kSeeded)
+    SeamSteps(whole, before, generated, &s.seam_step_cm, &s.seam_nearby_step_cm);
   std::vector<double> errors;
   const size_t n = std::min(generated.poses.size(), truth.poses.size());
   for (size_t f = 0; f < n; ++f) {
