@@ -446,8 +446,14 @@ FootstepStats FollowFootsteps(const FootstepPlan& plan, RigClip* clip) {
       }
       // A foot never ends below the floor: a target out of reach pitched on
       // its toes, or a leg drawn towards the network's own, can put the toe
-      // under it (by up to 2 cm, a COM keyed 2 cm above standing).
-      LiftFeetOntoFloor(skeleton, &pose);
+      // under it (by up to 2 cm, a COM keyed 2 cm above standing). A foot on
+      // the floor to within a millimetre is left alone: re-solving it every
+      // round would keep the rounds from settling.
+      ForwardKinematics(skeleton, pose, &g);
+      if (std::min(LowestFootPointHeight(g, kLeftFoot), LowestFootPointHeight(g, kRightFoot)) <
+          -1e-3) {
+        LiftFeetOntoFloor(skeleton, &pose);
+      }
       const Eigen::Vector3d gap = com - CenterOfMass(skeleton, pose);
       if (gap.norm() < 5e-4 || round + 1 == kRounds) break;
       pose.root_position += gap;
