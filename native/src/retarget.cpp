@@ -40,9 +40,19 @@ Eigen::Vector3d RestDirection(int j) {
   }
 }
 
-// Length of a synthesised end point, as a fraction of a reference bone.
-double SynthesisedTailLength(int j, const std::array<double, kRigJointCount>& lengths) {
-  if (j == kHead) return 0.38 * lengths[kSpine];
+// An end point closer than this to its joint is no end point: many exporters
+// write every End Site as 0 0 0 (MotionBuilder- and Maya-based pipelines), and
+// a head, hand or foot is longer than this. Such a tail is synthesised as
+// when the map has none.
+constexpr double kShortestTail = 0.01;  // m
+
+// Length of a synthesised end point, as a fraction of a reference length:
+// the head of the torso (Hips to Head: skeletons put the rig's Spine joint
+// anywhere from the waist to the neck), a hand of its forearm, a foot of its
+// shin (the default rig's proportions, rig.cpp).
+double SynthesisedTailLength(int j, const std::array<double, kRigJointCount>& lengths,
+                             double torso) {
+  if (j == kHead) return 0.35 * torso;
   if (j == kLeftHand || j == kRightHand) return 0.7 * lengths[RigParent(j)];
   return 0.5 * lengths[RigParent(j)];  // feet: half a shin
 }
@@ -225,9 +235,10 @@ SkeletonFit FitSkeleton(TargetSampler* sampler, int frame_count, const JointMap&
     }
   }
   for (int j : kEndJoints) {
-    if (map.tails[j].joint < 0) {
+    if (map.tails[j].joint < 0 || fit.lengths[j] < kShortestTail) {
       fit.synthesised[j] = true;
-      fit.lengths[j] = SynthesisedTailLength(j, fit.lengths);
+      fit.lengths[j] = SynthesisedTailLength(
+          j, fit.lengths, fit.skeleton.offsets[kSpine].norm() + fit.lengths[kSpine]);
     }
     fit.skeleton.end_offsets[j] = RestDirection(j) * fit.lengths[j];
   }
@@ -303,6 +314,16 @@ RetargetResult Retarget(const BvhDocument& source, const RetargetOptions& option
 
   TargetSampler sampler(doc, map, MetresPerUnit(report.source_unit), report.root_mode);
   const SkeletonFit fit = FitSkeleton(&sampler, report.source_frames, map);
+  for (int j : kEndJoints) {
+    const SourcePoint& tail = map.tails[j];
+    if (fit.synthesised[j] && tail.joint >= 0) {
+      std::ostringstream note;
+      note << "the " << RigJointName(j) << " tail (" << doc.joints[tail.joint].name
+           << (tail.end_site ? " End Site" : "") << ") has no length: made from the rig's "
+           << "proportions, continuing the " << RigJointName(RigParent(j)) << " bone";
+      report.map.notes.push_back(note.str());
+    }
+  }
   const RigSkeleton& rig = fit.skeleton;
   const auto align = RestAlignment(&sampler, fit);
 

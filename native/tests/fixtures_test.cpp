@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -156,6 +157,44 @@ INSTANTIATE_TEST_SUITE_P(
       }
       return name;
     });
+
+// 69_01_1_zero_end_sites_30f.bvh is the first 30 frames of 69_01_1_60f.bvh
+// with every End Site written as 0 0 0, as many exporters do: the same
+// joints, no end points. The Head and Hand tails (End Sites in this family)
+// are made from the rig's proportions; they must have a length and point
+// where the capture's own end points do, and no joint may move.
+TEST(ZeroEndSites, TailsAreMadeFromTheRigsProportionsAndPointLikeTheCapturesOwn) {
+  const RetargetResult zero = LoadRigClip(kMocap + "69_01_1_zero_end_sites_30f.bvh");
+  const RetargetResult full = LoadRigClip(kMocap + "69_01_1_60f.bvh");
+  ASSERT_EQ(zero.clip.frame_count(), 30);
+  for (int j : {kHead, kLeftHand, kRightHand, kLeftFoot, kRightFoot}) {
+    const double length = zero.clip.skeleton.end_offsets[j].norm();
+    const double captured = full.clip.skeleton.end_offsets[j].norm();
+    EXPECT_GT(length, 0.5 * captured) << RigJointName(j) << ": tail of " << length << " m";
+    EXPECT_LT(length, 2.0 * captured) << RigJointName(j) << ": tail of " << length << " m";
+  }
+  int notes = 0;
+  for (const std::string& note : zero.report.map.notes) {
+    notes += note.find("has no length") != std::string::npos;
+  }
+  EXPECT_EQ(notes, 3) << "one note each for Head, LeftHand, RightHand (the feet end at toes)";
+  double worst_joint = 0, worst_angle = 0;
+  for (int f = 0; f < zero.clip.frame_count(); ++f) {
+    const RigGlobalPose a = ForwardKinematics(zero.clip.skeleton, zero.clip.poses[f]);
+    const RigGlobalPose b = ForwardKinematics(full.clip.skeleton, full.clip.poses[f]);
+    for (int j = 0; j < kRigJointCount; ++j) {
+      worst_joint = std::max(worst_joint, (a.joint_positions[j] - b.joint_positions[j]).norm());
+    }
+    for (int j : {kHead, kLeftHand, kRightHand}) {
+      const Eigen::Vector3d made = a.tail_positions[j] - a.joint_positions[j];
+      const Eigen::Vector3d captured = b.tail_positions[j] - b.joint_positions[j];
+      const double cosine = made.normalized().dot(captured.normalized());
+      worst_angle = std::max(worst_angle, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / M_PI);
+    }
+  }
+  EXPECT_LT(worst_joint, 1e-3) << "a joint moved (m)";
+  EXPECT_LT(worst_angle, 25.0) << "a made tail points away from the capture's (degrees)";
+}
 
 }  // namespace
 }  // namespace poise

@@ -16,6 +16,10 @@
 // rig skips (Spine1, Neck, clavicles, hip joints, twist bones) move no rig
 // joint. Bone lengths are the source's mean lengths over the clip, so the rig
 // joints match the source up to how much the source's own segments stretch.
+// An end point (head top, hand or toe tip) the source has no length for (no
+// such joint, or an End Site of 0 0 0, as many exporters write) is made from
+// the rig's proportions: it continues its parent bone at rest and turns with
+// its source joint; the report's notes say which.
 #pragma once
 
 #include <optional>
