@@ -126,3 +126,53 @@ def scene_snapshot(scene):
         "armatures": len(bpy.data.armatures),
         "frame": scene.frame_current,
     }
+
+
+class RecordingLayout:
+    """A stand-in for bpy.types.UILayout that records what a panel draws:
+    labels, properties and operator buttons, each with the text shown and
+    how many share its row."""
+
+    def __init__(self, items, in_row=1):
+        self.items, self.in_row = items, in_row
+        self.alert = False
+
+    def _nested(self, in_row=1):
+        return RecordingLayout(self.items, in_row)
+
+    def box(self):
+        return self._nested()
+
+    def column(self, align=False):
+        return self._nested()
+
+    def row(self, align=False):
+        return self._nested(in_row=2)
+
+    def label(self, text="", icon='NONE'):
+        self.items.append(("label", text, self.in_row))
+
+    def prop(self, data, name, text=None, **kwargs):
+        prop = data.bl_rna.properties[name]
+        self.items.append(("prop_" + prop.type, prop.name if text is None else text,
+                           self.in_row))
+
+    def operator(self, idname, text=None, icon='NONE'):
+        if text is None:
+            module, name = idname.split(".")
+            text = getattr(bpy.types, "%s_OT_%s" % (module.upper(), name)).bl_label
+
+        class Settings:  # accepts any operator property
+            pass
+        self.items.append(("operator", text, self.in_row))
+        return Settings()
+
+
+def draw_panel(context):
+    from poise import panels
+    items = []
+
+    class Self:
+        layout = RecordingLayout(items)
+    panels.POISE_PT_main.draw(Self(), context)
+    return items

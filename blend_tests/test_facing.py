@@ -1,6 +1,7 @@
 """Facing from the COM empty: a keyed turn of the empty about Z turns the
-baked body; an unkeyed empty lets the body face its travel; Extract COM keys
-the facing back onto the empty, so extract + re-bake keeps it.
+baked body; an unkeyed empty lets the body face its travel (and its facing
+arrow is not drawn); Extract COM keys the facing back onto the empty, so
+extract + re-bake keeps it.
 
 The empty walks 6 s along -Y at 1 m/s (the rig's rest facing); its Z
 rotation is keyed 0 until 2 s and 90 degrees from 3 s on (Bezier keys, as an
@@ -54,18 +55,44 @@ def build(args, turn_degrees):
     return empty.poise.armature, empty
 
 
+def check_arrow_shows_only_keyed_facing(args):
+    """The arrow is drawn only while the empty's rotation is keyed: unkeyed,
+    the body faces its travel, which the arrow cannot show (issue 18)."""
+    from poise import action_io
+    scene = bpy.context.scene
+    empty = support.new_rig_scene(args, 30)
+    arrows = [c for c in empty.children if c.empty_display_type == 'SINGLE_ARROW']
+    support.check(len(arrows) == 1, "the COM empty has no facing arrow")
+    arrow = arrows[0]
+    support.check(arrow.hide_viewport, "a new rig's arrow is drawn with no facing keyed")
+    key_walk(empty, scene, None)
+    bpy.context.view_layer.update()
+    support.check(arrow.hide_viewport, "the arrow is drawn with only the location keyed")
+    empty.rotation_euler = (0.0, 0.0, 0.5)
+    empty.keyframe_insert("rotation_euler", index=2, frame=1)
+    bpy.context.view_layer.update()
+    support.check(not arrow.hide_viewport, "the arrow is hidden with the rotation keyed")
+    bag = action_io.channelbag(empty.animation_data.action, empty)
+    action_io.remove_fcurves(bag, {"rotation_euler"})
+    bpy.context.view_layer.update()
+    support.check(arrow.hide_viewport, "the arrow is still drawn after its keys were deleted")
+    print("the facing arrow is drawn only while the rotation is keyed")
+
+
 def main():
     args = support.parse_args()
     support.enable_addon(args)
     support.require_native(args)
     support.require_model(args)
     scene = bpy.context.scene
+    check_arrow_shows_only_keyed_facing(args)
 
     # The empty shows its facing: a child arrow along its -Y.
     armature, empty = build(args, 90.0)
     arrows = [c for c in empty.children if c.empty_display_type == 'SINGLE_ARROW']
     support.check(len(arrows) == 1, "the COM empty has no facing arrow")
     bpy.context.view_layer.update()
+    support.check(not arrows[0].hide_viewport, "the arrow of a keyed facing is hidden")
     arrow_axis = arrows[0].matrix_world.to_3x3() @ __import__("mathutils").Vector((0, 0, 1))
     support.check(arrow_axis.y < -0.99, "the facing arrow does not point along -Y at rest: %s"
                   % (tuple(arrow_axis),))

@@ -132,6 +132,7 @@ def main():
                   % (shift[:3], clip["floor_shift_m"]))
 
     bpy.context.view_layer.objects.active = armature
+    scene.poise.model_path = args.model
     support.check(bpy.ops.poise.extract_com() == {'FINISHED'}, "extract_com failed")
     empty = armature.poise.com_empty
     support.check(empty is not None and empty.poise.role == 'COM',
@@ -154,8 +155,21 @@ def main():
                 out[:, fc.array_index] = co[1::2]
         return out
 
+    # The keys are the COM of the model's body doing this motion
+    # (test_capture_to_rig.py checks the conform itself).
+    support.check(bpy.context.view_layer.objects.active == model_rig,
+                  "Extract COM must leave the model's rig active, so that Bake bakes it")
+    from poise import core
+    model = core.load_model(args.model) if os.path.exists(args.model) else None
+    if model is not None:
+        body = module.conform_to_skeleton(clip["rest_offsets"], clip["end_offsets"],
+                                          clip["root"], clip["rotations"], model.rest_offsets,
+                                          model.end_offsets)
+        com = module.center_of_mass(model.rest_offsets, model.end_offsets, body["root"],
+                                    body["rotations"])
     support.check(np.abs(key_values() - com).max() < 1e-5, "extracted COM keys differ")
     # Extracting again overwrites the keys instead of adding curves.
+    bpy.context.view_layer.objects.active = armature
     bpy.ops.poise.extract_com()
     support.check(len([fc for fc in support.fcurves(empty) if fc.data_path == "location"]) == 3,
                   "re-extracting duplicated the location curves")
@@ -168,8 +182,9 @@ def main():
     # sees ("SKIP: "), never a pass with a part untested.
     support.require_model(args)
     before = action
-    support.check(bpy.ops.poise.bake(model_path=args.model, start_pose='CURRENT')
-                  == {'FINISHED'}, "re-bake of the extracted COM failed")
+    # A script may still bake the capture itself, naming it; Bake from the
+    # selection refuses (test_capture_to_rig.py).
+    core.bake(bpy.context, armature, model_path=args.model, start_pose='CURRENT')
     support.check(armature.animation_data.action != before and before.use_fake_user,
                   "re-bake must keep the imported action")
     own_body = armature.poise.com_error_mean_cm

@@ -19,57 +19,11 @@ def registered():
         "scene_props": hasattr(bpy.types.Scene, "poise"),
         "load_handlers": len([h for h in bpy.app.handlers.load_pre
                               if h.__module__.startswith("poise")]),
+        # The facing arrow's (facing_arrow.py).
+        "arrow_handlers": len([h for h in (*bpy.app.handlers.depsgraph_update_post,
+                                           *bpy.app.handlers.load_post)
+                               if h.__module__.startswith("poise")]),
     }
-
-
-class RecordingLayout:
-    """A stand-in for bpy.types.UILayout that records what a panel draws:
-    labels, properties and operator buttons, each with the text shown and
-    how many share its row."""
-
-    def __init__(self, items, in_row=1):
-        self.items, self.in_row = items, in_row
-        self.alert = False
-
-    def _nested(self, in_row=1):
-        return RecordingLayout(self.items, in_row)
-
-    def box(self):
-        return self._nested()
-
-    def column(self, align=False):
-        return self._nested()
-
-    def row(self, align=False):
-        return self._nested(in_row=2)
-
-    def label(self, text="", icon='NONE'):
-        self.items.append(("label", text, self.in_row))
-
-    def prop(self, data, name, text=None, **kwargs):
-        prop = data.bl_rna.properties[name]
-        self.items.append(("prop_" + prop.type, prop.name if text is None else text,
-                           self.in_row))
-
-    def operator(self, idname, text=None, icon='NONE'):
-        if text is None:
-            module, name = idname.split(".")
-            text = getattr(bpy.types, "%s_OT_%s" % (module.upper(), name)).bl_label
-
-        class Settings:  # accepts any operator property
-            pass
-        self.items.append(("operator", text, self.in_row))
-        return Settings()
-
-
-def draw_panel(context):
-    from poise import panels
-    items = []
-
-    class Self:
-        layout = RecordingLayout(items)
-    panels.POISE_PT_main.draw(Self(), context)
-    return items
 
 
 def check_panel_draws(args):
@@ -81,7 +35,7 @@ def check_panel_draws(args):
     native._module, native.BUILD_RECORD = None, "/nonexistent/_poise_build.json"
     native.retry()
     try:
-        items = draw_panel(bpy.context)
+        items = support.draw_panel(bpy.context)
     finally:
         native._module, native.BUILD_RECORD = saved
         native.retry()
@@ -94,17 +48,22 @@ def check_panel_draws(args):
         armature, empty = demo_scene.build(bpy.context, model_path=args.model)
         bpy.context.view_layer.objects.active = empty
         support.check(bpy.ops.poise.bake(model_path=args.model) == {'FINISHED'}, "bake failed")
-        items = draw_panel(bpy.context)
+        # Everything the panel can show: the frame fields too.
+        bpy.context.scene.poise.use_scene_range = False
+        items = support.draw_panel(bpy.context)
+        bpy.context.scene.poise.use_scene_range = True
         texts = [t for _, t, _ in items]
+        support.check("Start" in texts and "End" in texts, "no frame fields: %r" % texts)
         support.check(any(t.startswith("Skate") for t in texts) and
                       any(t.startswith("Steps/m") for t in texts),
                       "the panel shows no gait report after a bake: %r" % texts)
     # What fits: a label or a checkbox the whole width, a property's label
-    # about a third of it beside its field, a button half of it in a row of two.
+    # about a third of it beside its field (half that in a row of two: a
+    # window showed "Start" as "Star"), a button half of it in a row of two.
     for kind, text, in_row in items:
         room = panels.LABEL_CHARS // in_row
         if kind.startswith("prop_") and kind not in ("prop_BOOLEAN",):
-            room = 8
+            room = 8 // in_row
         elif kind == "prop_BOOLEAN":
             room = panels.LABEL_CHARS - 3
         if kind == "label" and " " not in text:
@@ -119,7 +78,8 @@ def main():
     poise = support.enable_addon(args)
     state = registered()
     support.check(all(state["operators"]) and state["panel"] and state["object_props"]
-                  and state["scene_props"] and state["load_handlers"] == 1,
+                  and state["scene_props"] and state["load_handlers"] == 1
+                  and state["arrow_handlers"] == 2,
                   "after register: %r" % state)
     for name in OPERATORS:
         support.check(hasattr(bpy.ops.poise, name), "bpy.ops.poise.%s missing" % name)
@@ -129,15 +89,15 @@ def main():
     state = registered()
     support.check(not any(state["operators"]) and not state["panel"]
                   and not state["object_props"] and not state["scene_props"]
-                  and state["load_handlers"] == 0,
+                  and state["load_handlers"] == 0 and state["arrow_handlers"] == 0,
                   "after unregister something is left: %r" % state)
     support.check(len(bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize())
                   == menu_draw_funcs - 1, "the import menu entry was not removed")
 
     poise.register()
     state = registered()
-    support.check(all(state["operators"]) and state["panel"] and state["load_handlers"] == 1,
-                  "after re-register: %r" % state)
+    support.check(all(state["operators"]) and state["panel"] and state["load_handlers"] == 1
+                  and state["arrow_handlers"] == 2, "after re-register: %r" % state)
     support.check(len(bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize())
                   == menu_draw_funcs, "the import menu entry is registered twice")
     check_panel_draws(args)

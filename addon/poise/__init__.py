@@ -9,7 +9,7 @@ bl_info = {
     "author": "Poise contributors",
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
-    "location": "View3D > Sidebar > Poise; File > Import > Poise BVH",
+    "location": "View3D > Sidebar > Poise; File > Import > Motion Capture via Poise (.bvh)",
     "description": "Turns an animated centre-of-mass empty into full-body "
                    "character animation (15-joint rig)",
     "category": "Animation",
@@ -18,16 +18,16 @@ bl_info = {
 if "bpy" in locals():
     # Reloading the add-on (F3 > Reload Scripts) reloads the modules too.
     import importlib
-    for _name in ("native", "rig_math", "rig_armature", "action_io",
-                  "quality", "core", "properties", "operators", "panels"):
+    for _name in ("native", "rig_math", "rig_armature", "action_io", "facing_arrow",
+                  "continued_bake", "quality", "core", "properties", "operators", "panels"):
         if _name in locals():
             importlib.reload(locals()[_name])
 
 import bpy  # noqa: E402,F401
 
-from . import core, operators, panels, properties  # noqa: E402
+from . import core, facing_arrow, operators, panels, properties  # noqa: E402
 
-_MODULES = (properties, operators, panels)
+_MODULES = (properties, operators, panels, facing_arrow)
 
 
 def register():

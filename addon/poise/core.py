@@ -14,7 +14,8 @@ import time
 import bpy
 import numpy as np
 
-from . import action_io, native, quality, rig_armature, rig_math
+from . import (action_io, continued_bake, facing_arrow, native, quality, rig_armature,
+               rig_math)
 from .rig_armature import PoiseError
 from .rig_math import JOINTS, RIG_FPS
 
@@ -137,7 +138,9 @@ def _link(armature, empty):
 def _new_com_empty(context, name):
     """A COM empty (a sphere) with a child arrow that shows its facing: the
     arrow points along the empty's -Y, the way the rig faces at rest, so
-    keying the empty's Z rotation visibly turns where the body will face."""
+    keying the empty's Z rotation visibly turns where the body will face.
+    The arrow is hidden while the rotation is not keyed (facing_arrow.py):
+    the body then faces its travel, which the arrow cannot show."""
     empty = bpy.data.objects.new(name, None)
     empty.empty_display_type = 'SPHERE'
     empty.empty_display_size = 0.08
@@ -150,6 +153,8 @@ def _new_com_empty(context, name):
     arrow.rotation_euler = (math.pi / 2, 0.0, 0.0)  # its +Z along the parent's -Y
     arrow.parent = empty
     arrow.hide_select = True
+    arrow.poise.role = facing_arrow.ROLE
+    arrow.hide_viewport = True  # nothing keyed yet
     context.collection.objects.link(arrow)
     return empty
 
@@ -267,6 +272,7 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
         if armature is None:
             raise PoiseError("Select the Poise armature or its COM empty "
                              "(Add COM rig creates both)")
+        check_not_capture(scene, armature, empty)
     else:
         empty = armature.poise.com_empty
     rest = rig_armature.RestFrame(armature)
@@ -297,8 +303,16 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
     frames30 = start + np.arange(count30) * fps / RIG_FPS
     matrix = _matrix(armature)
     check_com_keys(empty)
-    com_world = action_io.sample_world_location(scene, empty, frames30)
-    check_com_path(empty, frames30, com_world)
+    path_world = action_io.sample_world_location(scene, empty, frames30)
+    check_com_path(empty, frames30, path_world)
+    seed_root = seed_rot = earlier = None
+    if start_pose == 'CURRENT':
+        seed_root, seed_rot = _seed_from_action(armature, rest, scene, start, model.history)
+        earlier = continued_bake.earlier_part(armature, rest, module, start, CONTACT_PROPERTIES)
+    # What the bake follows: the path, eased in from the current action's
+    # COM when it continues one (continued_bake.py).
+    com_world = path_world + continued_bake.path_offsets(earlier, fps, path_world,
+                                                         (frames30 - start) / fps)
     com30 = _to_local(matrix, com_world)
     # The facing: the empty's keyed rotation about Z, in armature space; not
     # keyed, the body faces its direction of travel.
@@ -306,14 +320,20 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
     if action_io.is_rotation_keyed(empty):
         armature_yaw = rig_math.heading_of_matrix(rig_math.rotation_part(matrix))
         headings = action_io.sample_world_heading(scene, empty, frames30) - armature_yaw
-    seed_root = seed_rot = None
-    if start_pose == 'CURRENT':
-        seed_root, seed_rot = _seed_from_action(armature, rest, scene, start, model.history)
 
     return BakeJob(t0=t0, armature=armature, empty=empty, rest=rest, model=model, fps=fps,
                    start=start, end=end, count=count, count30=count30, matrix=matrix,
-                   com_world=com_world, com30=com30, headings=headings, seed_root=seed_root,
-                   seed_rot=seed_rot, foot_locking=foot_locking)
+                   path_world=path_world, com_world=com_world, com30=com30, headings=headings,
+                   seed_root=seed_root, seed_rot=seed_rot, earlier=earlier,
+                   foot_locking=foot_locking)
+
+
+def _followed_path(scene, job, frames):
+    """The COM the bake follows at scene `frames` (world): the empty's path,
+    eased in from the current action's COM when the bake continues one."""
+    path = action_io.sample_world_location(scene, job.empty, frames)
+    return path + continued_bake.path_offsets(job.earlier, job.fps, job.path_world,
+                                              (frames - job.start) / job.fps)
 
 
 def finish_bake(context, job, report=print_report):
@@ -339,32 +359,43 @@ def finish_bake(context, job, report=print_report):
         # floor: hold the COM on the empty's path at the scene's own frames
         # (the constraint lifts such a foot back; the generator's floor is
         # the armature's z = 0).
-        scene_com = _to_local(matrix, action_io.sample_world_location(scene, empty, frames))
+        scene_com = _to_local(matrix, _followed_path(scene, job, frames))
         root, rotations = module.apply_com_constraint(model.rest_offsets, model.end_offsets,
                                                       root, rotations, scene_com)
+    if job.earlier is not None and len(job.earlier):
+        # The pose eases in from the current action's too; the COM kept.
+        eased = continued_bake.blend_length(job.earlier, fps) + 1
+        rotations = continued_bake.ease_pose(job.earlier, rest, fps, rotations)
+        target = _to_local(matrix, (job.com_world if at_30 else
+                                    _followed_path(scene, job, frames))[:eased])
+        root[:eased], rotations[:eased] = module.apply_com_constraint(
+            model.rest_offsets, model.end_offsets, root[:eased], rotations[:eased], target)
     location, basis = rest.to_pose_bones(root, rotations)
-    action = action_io.build_rig_action(armature.name + BAKE_SUFFIX, armature, frames,
-                                        location, basis)
+    # Each foot's contact (the bake's held contacts), at the scene frames
+    # (the nearest 30 fps sample).
+    nearest = np.clip(np.rint((frames - start) * RIG_FPS / fps).astype(int), 0, count30 - 1)
+    contacts = np.asarray(result["contacts"])[nearest]
+    # A continued bake holds the current action's earlier frames too.
+    all_frames, all_location, all_basis, all_contacts = continued_bake.combine(
+        job.earlier, frames, location, basis, contacts)
+    action = action_io.build_rig_action(armature.name + BAKE_SUFFIX, armature, all_frames,
+                                        all_location, all_basis)
     try:
-        # Each foot's contact (gait_metrics.h), one F-curve per foot on the
-        # armature's own properties, at the scene frames (the nearest 30 fps
-        # sample), stepped.
-        nearest = np.clip(np.rint((frames - start) * RIG_FPS / fps).astype(int), 0, count30 - 1)
-        contacts = np.asarray(result["contacts"])[nearest]
+        # One F-curve per foot on the armature's own properties, stepped.
         bag = action_io.channelbag(action, armature)
         for side, prop in enumerate(CONTACT_PROPERTIES):
-            action_io.write_fcurve(bag, '["%s"]' % prop, 0, frames,
-                                   contacts[:, side].astype(float), "Poise contacts",
+            action_io.write_fcurve(bag, '["%s"]' % prop, 0, all_frames,
+                                   all_contacts[:, side].astype(float), "Poise contacts",
                                    interpolation='CONSTANT')
         # Quality of what will be shown, at the scene frames (at 30 fps the
         # samples the bake read already).
-        target = (job.com_world if at_30
-                  else action_io.sample_world_location(scene, empty, frames))
+        target = job.com_world if at_30 else _followed_path(scene, job, frames)
         com = _to_world(matrix, module.center_of_mass(rest.offsets, rest.end_offsets, root,
                                                       rotations))
         com_mean, com_max = quality.com_error_cm(com, target)
         gait = result["gait"]
         report_lines = quality.gait_report(gait, gait_reference())
+        warnings = quality.gait_warnings(gait)
     except Exception:
         bpy.data.actions.remove(action)
         raise
@@ -392,7 +423,9 @@ def finish_bake(context, job, report=print_report):
     stats.lowest_foot_cm = gait["lowest_foot_cm"]
     stats.facing_keyed = headings is not None
     stats.quality_lines = "\n".join(report_lines)
+    stats.quality_warning = quality.floating_label(gait) or ""
     stats.bake_action = action.name
+    facing_arrow.sync(empty)
     # Clamped samples are at 30 fps; the user's frames are the scene's.
     clamped = int(round(result["clamped_com_frames"] * fps / RIG_FPS))
     stats.clamped_com_frames = clamped
@@ -409,11 +442,23 @@ def finish_bake(context, job, report=print_report):
     if result["non_finite_frames"]:
         report('WARNING', "%d frame(s) could not be predicted and repeat the previous pose"
                % result["non_finite_frames"])
-    report('INFO', "Baked %d frames into '%s' in %.2f s (COM error mean %.1f cm, max %.1f cm)%s"
-           % (count, action.name, seconds, com_mean, com_max,
-              "; previous action '%s' kept" % previous.name if previous else ""))
+    report('INFO', "Baked %d frames onto '%s' into '%s' in %.2f s (COM error mean %.1f cm, "
+           "max %.1f cm)%s" % (count, armature.name, action.name, seconds, com_mean, com_max,
+                               "; previous action '%s' kept" % previous.name if previous
+                               else ""))
+    if job.earlier is not None and len(job.earlier):
+        report('INFO', "Continued the current action: '%s' holds its %s, then this bake"
+               % (action.name, job.earlier.describe()))
+        eased = continued_bake.blend_length(job.earlier, fps)
+        off = np.linalg.norm(job.com_world - job.path_world, axis=1).max()
+        if off > 0.005:
+            report('INFO', "The bake eases from where the current action leaves the body into "
+                   "the empty's path over frames %d-%d (up to %.0f cm off the path there)"
+                   % (start, min(end, start + eased), 100 * off))
     for line in report_lines:
         report('INFO', line)
+    for warning in warnings:
+        report('WARNING', warning)
     return {
         "action": action, "previous_action": previous, "frames": count,
         "seconds": seconds, "com_error_mean_cm": com_mean, "com_error_max_cm": com_max,
@@ -424,6 +469,19 @@ def finish_bake(context, job, report=print_report):
         "non_finite_frames": result["non_finite_frames"],
         "unreached_frames": unreached,
     }
+
+
+def check_not_capture(scene, armature, empty):
+    """Raises PoiseError when `armature` is a capture whose COM empty drives
+    another rig (the model's body Extract COM added): a Bake from the
+    selection never bakes over the capture it was extracted from (a script
+    may, passing the armature to bake())."""
+    rig = empty.poise.armature if empty is not None else None
+    if rig is not None and rig != armature and rig.name in scene.objects:
+        raise PoiseError("Nothing baked: '%s' is the capture its COM empty '%s' was extracted "
+                         "from, and the empty drives '%s', the model's body. Select '%s' (or "
+                         "the empty) and Bake to put the motion on it"
+                         % (armature.name, empty.name, rig.name, rig.name))
 
 
 # A COM key or sample farther than this from the origin, or a jump faster
@@ -510,18 +568,7 @@ def armature_com_track(armature, frames):
     return _to_world(_matrix(armature), local)
 
 
-def armature_facing_track(armature, frames):
-    """World facing of the armature's action at `frames`, (N,) radians about Z
-    (0 facing -Y): the Hips heading smoothed as the model learned it."""
-    module = _native()
-    rest = rig_armature.RestFrame(armature)
-    location, basis = action_io.read_pose_track(armature, frames)
-    root, rotations = rest.from_pose_bones(location, basis)
-    local = module.facing_headings(rest.offsets, rest.end_offsets, root, rotations)
-    return local + rig_math.heading_of_matrix(rig_math.rotation_part(_matrix(armature)))
-
-
-def extract_com(context, armature=None, add_model_rig=True, model_path="",
+def extract_com(context, armature=None, add_model_rig=True, conform=True, model_path="",
                 report=print_report):
     """Writes the COM of the armature's action as location keys on its COM
     empty (created and linked when missing), and its facing as Z rotation
@@ -530,8 +577,14 @@ def extract_com(context, armature=None, add_model_rig=True, model_path="",
     add_model_rig: when the armature's proportions are not the model's (an
     imported BVH), also add a rig of the model's body beside it (the same
     floor) that follows this empty, or reuse the one an earlier extract
-    added: baking it retargets the motion onto the body the model animates,
-    which the armature itself can only follow approximately."""
+    added, and make it the active object: Bake then retargets the motion
+    onto the body the model animates (and refuses to bake over the capture,
+    see prepare_bake).
+    conform: with such a rig, the path is the one the model's body makes of
+    this motion, as `poise com --model-body` writes it (clip_ops.h
+    ConformToSkeleton: the rotations kept, the root path scaled by the ratio
+    of the leg lengths, on the floor), not the capture body's own: a COM
+    keyed at the capture's height makes a taller body crouch."""
     if armature is None:
         armature, _ = find_rig(context.active_object)
     rig_armature.check_rig(armature)
@@ -539,31 +592,57 @@ def extract_com(context, armature=None, add_model_rig=True, model_path="",
     if anim is None or anim.action is None:
         raise PoiseError("Armature '%s' has no action to extract the COM from: "
                          "import a BVH or bake first" % armature.name)
-    first, last = anim.action.frame_range
-    frames = np.arange(int(math.floor(first)), int(math.ceil(last)) + 1, dtype=float)
-    com = armature_com_track(armature, frames)
     empty = armature.poise.com_empty
     if empty is not None and empty.parent is not None:
         raise PoiseError("COM empty '%s' has a parent: clear it (Alt+P) first" % empty.name)
-    headings = armature_facing_track(armature, frames)
+    first, last = anim.action.frame_range
+    frames = np.arange(int(math.floor(first)), int(math.ceil(last)) + 1, dtype=float)
+    model = _model_body_for(armature, model_path, report) if add_model_rig else None
+    module = _native()
+    rest = rig_armature.RestFrame(armature)
+    location, basis = action_io.read_pose_track(armature, frames)
+    root, rotations = rest.from_pose_bones(location, basis)
+    offsets, end_offsets = rest.offsets, rest.end_offsets
+    matrix = _matrix(armature)
+    conformed = None
+    if model is not None and conform:
+        conformed = module.conform_to_skeleton(offsets, end_offsets, root, rotations,
+                                               model.rest_offsets, model.end_offsets)
+        own_height = float(np.median(module.center_of_mass(offsets, end_offsets, root,
+                                                           rotations)[:, 2]))
+        offsets, end_offsets = model.rest_offsets, model.end_offsets
+        root, rotations = conformed["root"], conformed["rotations"]
+    com = _to_world(matrix, module.center_of_mass(offsets, end_offsets, root, rotations))
+    headings = (module.facing_headings(offsets, end_offsets, root, rotations)
+                + rig_math.heading_of_matrix(rig_math.rotation_part(matrix)))
+
     created = empty is None
     if created:
         empty = _new_com_empty(context, armature.name + "_COM")
         _link(armature, empty)
     action_io.write_location_keys(empty, frames, com, empty.name + "Action")
     action_io.write_heading_keys(empty, frames, headings)
+    facing_arrow.sync(empty)
     report('INFO', "%s COM empty '%s' with %d location and facing keys (frames %d-%d)"
            % ("Created" if created else "Updated", empty.name, len(frames), frames[0],
               frames[-1]))
-    if add_model_rig:
-        _model_rig_for(context, armature, empty, model_path, report)
-        context.view_layer.objects.active = armature
+    if conformed is not None:
+        body_height = float(np.median(com[:, 2] - matrix[2, 3]))
+        report('INFO', "Conformed the path to the model's body, as poise com --model-body "
+               "does: the root path scaled by %.3f (legs %.3f m -> %.3f m), the COM at "
+               "%.3f m instead of the capture's %.3f m" % (
+                   conformed["leg_to_m"] / conformed["leg_from_m"], conformed["leg_from_m"],
+                   conformed["leg_to_m"], body_height, own_height))
+    if model is not None:
+        rig = _model_rig_for(context, armature, empty, model, report)
+        _select_only(context, rig)
     return empty
 
 
-def _model_rig_for(context, armature, empty, model_path, report):
-    """The model-body rig that follows `empty` (see extract_com), or None when
-    the armature already has the model's proportions."""
+def _model_body_for(armature, model_path, report):
+    """The model whose body a rig for `armature` would have, or None when
+    there is none (the model cannot be loaded, or the armature already has
+    its proportions)."""
     try:
         model = load_model(model_path)
     except PoiseError as e:
@@ -572,20 +651,27 @@ def _model_rig_for(context, armature, empty, model_path, report):
     if rig_armature.RestFrame(armature).max_difference(model.rest_offsets,
                                                        model.end_offsets) <= 1e-3:
         return None
+    return model
+
+
+def _model_rig_for(context, armature, empty, model, report):
+    """The model-body rig that follows `empty` (see extract_com): the one an
+    earlier extract added, else a new one."""
     rig = empty.poise.armature
     if (rig is not None and rig != armature and rig.name in context.scene.objects and
             rig_armature.RestFrame(rig).max_difference(model.rest_offsets,
                                                        model.end_offsets) <= 1e-3):
-        return rig  # added by an earlier extract
+        report('INFO', "'%s' follows '%s' and is selected: Bake puts this motion on it"
+               % (rig.name, empty.name))
+        return rig
     rig = rig_armature.create_armature(context, armature.name + "_Poise", model.rest_offsets,
                                        model.end_offsets,
                                        location=tuple(armature.matrix_world.translation))
     rig.poise.role = 'RIG'
     rig.poise.com_empty = empty
     empty.poise.armature = rig  # a bake from the empty drives the model's body
-    report('INFO', "Added '%s', the model's body, following '%s': select it (or the empty) "
-           "and Bake to put this motion on the body the model animates"
-           % (rig.name, empty.name))
+    report('INFO', "Added '%s', the model's body, following '%s', and selected it: Bake "
+           "puts this motion on the body the model animates" % (rig.name, empty.name))
     return rig
 
 

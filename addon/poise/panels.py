@@ -36,13 +36,16 @@ class POISE_PT_main(bpy.types.Panel):
 
         box = layout.box()
         box.prop(settings, "model_path", text="Model")
+        if not settings.model_path:
+            box.label(text="Empty: the shipped model")
         box.prop(settings, "start_pose", text="Start")
         box.prop(settings, "foot_locking", text="Foot lock (test)")
         box.prop(settings, "use_scene_range")
         if not settings.use_scene_range:
-            row = box.row(align=True)
-            row.prop(settings, "frame_start")
-            row.prop(settings, "frame_end")
+            # One a line: in a row of two, "Start" is cut to "Star".
+            col = box.column(align=True)
+            col.prop(settings, "frame_start")
+            col.prop(settings, "frame_end")
         # The operator takes the settings above from the scene (properties.BakeSettings).
         box.operator("poise.bake", icon='RENDER_ANIMATION')
 
@@ -56,6 +59,8 @@ class POISE_PT_main(bpy.types.Panel):
                       % (stats.com_error_mean_cm, stats.com_error_max_cm))
             for line in stats.quality_lines.splitlines():
                 col.label(text=line)
+            if stats.quality_warning:
+                col.label(text=stats.quality_warning, icon='ERROR')
             col.label(text="Facing: %s" % ("keyed" if stats.facing_keyed else "travel"))
             if stats.clamped_com_frames:
                 col.label(text="%d frames clamped" % stats.clamped_com_frames, icon='ERROR')

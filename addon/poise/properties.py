@@ -24,7 +24,8 @@ class PoiseObjectSettings(bpy.types.PropertyGroup):
     role: EnumProperty(
         name="Role",
         items=(('NONE', "None", ""), ('RIG', "Rig", "A Poise rig armature"),
-               ('COM', "COM", "The centre-of-mass empty that drives a rig")),
+               ('COM', "COM", "The centre-of-mass empty that drives a rig"),
+               ('FACING', "Facing", "The arrow showing a COM empty's keyed facing")),
         default='NONE')
     com_empty: PointerProperty(name="COM empty", type=bpy.types.Object, poll=_is_empty,
                                description="The empty whose path this rig follows")
@@ -45,6 +46,9 @@ class PoiseObjectSettings(bpy.types.PropertyGroup):
     facing_keyed: BoolProperty(name="Facing keyed",
                                description="The COM empty's rotation set the facing")
     quality_lines: StringProperty(name="Quality", description="The last bake's report")
+    quality_warning: StringProperty(name="Quality warning",
+                                    description="What the last bake does that its gait should "
+                                    "not (a walk with both feet off the floor)")
     clamped_com_frames: IntProperty(name="Clamped COM frames")
     unreached_frames: IntProperty(
         name="Frames out of reach",

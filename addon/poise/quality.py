@@ -43,27 +43,46 @@ def steps_reference(reference, speed):
 
 
 def _number(value, fmt):
-    return fmt % value if value is not None and math.isfinite(value) else "-"
+    """`value` formatted, "-" when it is missing; never "-0.0" (a rounded
+    zero has no sign)."""
+    if value is None or not math.isfinite(value):
+        return "-"
+    text = fmt % value
+    if text.startswith("-") and float(text) == 0.0:
+        text = text[1:]
+    return text
+
+
+def _floating(gait):
+    """Share of the moving frames with both feet off the floor, when the path
+    is a walk (below RUN_SPEED) and that share is floating; else None."""
+    up = gait.get("both_feet_up_moving_fraction", 0.0)
+    if gait.get("moving_frames", 0) and up > FLOATING_SHARE and \
+            gait["moving_speed_m_s"] < RUN_SPEED:
+        return up
+    return None
 
 
 def gait_report(gait, reference):
     """Short lines for the panel and the operator's report; `gait` is the
     dict `_poise.generate` returns (gait_metrics.h, and the path's moving
-    speed, gait_evaluation.h MovingSpeed)."""
+    speed, gait_evaluation.h MovingSpeed). Each fits the sidebar
+    (panels.LABEL_CHARS)."""
     walk = ((reference or {}).get("skating_cm_s") or {}).get("walk")
     speed = gait["moving_speed_m_s"]
     lines = []
+    moving = gait.get("moving_frames", 0)
     up = gait.get("both_feet_up_moving_fraction", 0.0)
-    if gait.get("moving_frames", 0) and up > 0.5:
+    if moving and up > 0.5:
         # Skating over the few contact frames of a floating body says nothing.
-        skate = "Skate: no contact while moving"
+        skate = "No contact while moving"
     else:
         skate = "Skate %s cm/s" % _number(gait["skating_cm_s"], "%.0f")
         if walk is not None:
             skate += " (mocap %.0f)" % walk
     lines.append(skate)
-    if gait.get("moving_frames", 0) and up > FLOATING_SHARE and speed < RUN_SPEED:
-        lines.append("Both feet up in %.0f%% of moving frames" % (100.0 * up))
+    if moving:
+        lines.append("Both feet up: %s%% moving" % _number(100.0 * up, "%.0f"))
     if speed > 0:
         steps = "Steps/m %s" % _number(gait["steps_per_m"], "%.1f")
         ref = steps_reference(reference, speed)
@@ -73,6 +92,24 @@ def gait_report(gait, reference):
         lift = _number(gait["swing_clearance_cm"], "%.0f")
         lines.append("%d steps, lift %s cm" % (gait["contact_onsets"], lift))
     else:
-        lines.append("Feet move %.1f cm/s" % gait["foot_motion_cm_s"])
-    lines.append("Lowest foot %.1f cm" % gait["lowest_foot_cm"])
+        lines.append("Feet move %s cm/s" % _number(gait["foot_motion_cm_s"], "%.1f"))
+    lines.append("Lowest foot %s cm" % _number(gait["lowest_foot_cm"], "%.1f"))
     return lines
+
+
+def gait_warnings(gait):
+    """Sentences for the operator's WARNING reports: what a walk does that
+    walks do not, and what to do about it (empty when nothing is wrong)."""
+    up = _floating(gait)
+    if up is None:
+        return []
+    return ["both feet are off the floor in %s%% of the moving frames of this walk (a walk "
+            "keeps a foot down; above %.0f%% it floats): the COM empty is probably keyed "
+            "higher than the body stands; lower it, or key a run (above %.1f m/s)"
+            % (_number(100.0 * up, "%.0f"), 100.0 * FLOATING_SHARE, RUN_SPEED)]
+
+
+def floating_label(gait):
+    """The panel's warning line for a floating walk, or None."""
+    up = _floating(gait)
+    return None if up is None else "Floats: feet up %s%%" % _number(100.0 * up, "%.0f")

@@ -513,6 +513,28 @@ PYBIND11_MODULE(_poise, m) {
       "(root, rotations) moved so each pose's COM is com[f] (com_constraint.h: legs bend\n"
       "before the root lifts; feet never end below z = 0).");
   m.def(
+      "conform_to_skeleton",
+      [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations,
+         const Array& to_offsets, const Array& to_ends) {
+        const RigClip clip{SkeletonFromArrays(offsets, ends),
+                           PosesFromArrays(root, rotations, "root", "rotations")};
+        const RigSkeleton body = SkeletonFromArrays(to_offsets, to_ends);
+        const RigClip conformed = ConformToSkeleton(clip, body);
+        auto [out_root, out_rotations] = PosesToArrays(conformed.poses);
+        py::dict out;
+        out["root"] = out_root;
+        out["rotations"] = out_rotations;
+        out["leg_from_m"] = LegLength(clip.skeleton);
+        out["leg_to_m"] = LegLength(body);
+        return out;
+      },
+      py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
+      py::arg("to_rest_offsets"), py::arg("to_end_offsets"),
+      "The motion on another body, as `poise com --model-body` conforms it (clip_ops.h\n"
+      "ConformToSkeleton): rotations kept, the root path scaled by the ratio of the leg\n"
+      "lengths about the first frame's ground position, then put on the floor. Returns\n"
+      "dict(root (N, 3), rotations (N, 15, 4), leg_from_m, leg_to_m).");
+  m.def(
       "facing_headings",
       [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
         const RigClip clip{SkeletonFromArrays(offsets, ends),
