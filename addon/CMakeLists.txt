@@ -32,7 +32,8 @@ set(POISE_PY_VERSION "${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}")
 message(STATUS "Poise: _poise for Python ${POISE_PY_VERSION} (${Python_EXECUTABLE}), "
                "suffix ${POISE_EXT_SUFFIX}")
 
-pybind11_add_module(_poise ${POISE_REPO_DIR}/native/python/module.cpp)
+pybind11_add_module(_poise ${POISE_REPO_DIR}/native/python/module.cpp
+  ${POISE_REPO_DIR}/native/python/target_module.cpp)
 # The core only: the module runs the torch-free network runtime and never
 # links LibTorch (blend_tests/test_module_deps.py reads its dependencies).
 target_link_libraries(_poise PRIVATE poise_core)

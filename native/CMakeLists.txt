@@ -34,6 +34,11 @@ add_library(poise_core STATIC
   src/network_kernels.cpp
   src/network_runtime.cpp
   src/motion_generator.cpp
+  src/target_skeleton.cpp
+  src/target_map.cpp
+  src/target_binding.cpp
+  src/target_retarget.cpp
+  src/target_feet.cpp
 )
 target_include_directories(poise_core PUBLIC include PRIVATE src)
 target_link_libraries(poise_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

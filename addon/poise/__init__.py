@@ -19,15 +19,18 @@ if "bpy" in locals():
     # Reloading the add-on (F3 > Reload Scripts) reloads the modules too.
     import importlib
     for _name in ("native", "rig_math", "rig_armature", "action_io",
-                  "quality", "core", "properties", "operators", "panels"):
+                  "quality", "core", "target_math", "target_map", "target_armature",
+                  "target_detect", "target_pose", "target_bake", "target_ui",
+                  "properties", "operators", "panels"):
         if _name in locals():
             importlib.reload(locals()[_name])
 
 import bpy  # noqa: E402,F401
 
-from . import core, operators, panels, properties  # noqa: E402
+from . import core, operators, panels, properties, target_ui  # noqa: E402
 
-_MODULES = (properties, operators, panels)
+# target_ui after panels: its panel sits in the main one.
+_MODULES = (properties, operators, panels, target_ui)
 
 
 def register():

@@ -316,18 +316,14 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
                    seed_rot=seed_rot, foot_locking=foot_locking)
 
 
-def finish_bake(context, job, report=print_report):
-    """Writes a generated BakeJob into the scene: the new action, its contact
-    F-curves and the figures on armature.poise. Returns a dict of what happened."""
-    if job.result is None:
-        raise PoiseError("The bake has not been generated")
+def scene_poses(context, job):
+    """(frames, root (N, 3), rotations (N, 15, 4), contacts (N, 2)) of a
+    generated BakeJob at the scene's frames, in the rig's armature space: what
+    the bake writes on the rig (and what a bake onto a target follows)."""
     module = _native()
     scene = context.scene
-    armature, empty, rest, model, result = (job.armature, job.empty, job.rest, job.model,
-                                            job.result)
-    t0, fps, start, end, count, count30, matrix, headings = (
-        job.t0, job.fps, job.start, job.end, job.count, job.count30, job.matrix, job.headings)
-    frames = np.arange(start, end + 1, dtype=float)
+    result, start, fps, count, count30 = job.result, job.start, job.fps, job.count, job.count30
+    frames = np.arange(start, job.end + 1, dtype=float)
     at_30 = count30 == count and abs(fps - RIG_FPS) < 1e-9  # scene frames are the 30 fps samples
     if at_30:
         root, rotations = result["root"], result["rotations"]
@@ -339,18 +335,36 @@ def finish_bake(context, job, report=print_report):
         # floor: hold the COM on the empty's path at the scene's own frames
         # (the constraint lifts such a foot back; the generator's floor is
         # the armature's z = 0).
-        scene_com = _to_local(matrix, action_io.sample_world_location(scene, empty, frames))
-        root, rotations = module.apply_com_constraint(model.rest_offsets, model.end_offsets,
-                                                      root, rotations, scene_com)
+        scene_com = _to_local(job.matrix,
+                              action_io.sample_world_location(scene, job.empty, frames))
+        root, rotations = module.apply_com_constraint(job.model.rest_offsets,
+                                                      job.model.end_offsets, root, rotations,
+                                                      scene_com)
+    # Each foot's contact (gait_metrics.h) at the scene frames: the nearest
+    # 30 fps sample's.
+    nearest = np.clip(np.rint((frames - start) * RIG_FPS / fps).astype(int), 0, count30 - 1)
+    contacts = np.asarray(result["contacts"])[nearest]
+    return frames, root, rotations, contacts
+
+
+def finish_bake(context, job, report=print_report):
+    """Writes a generated BakeJob into the scene: the new action, its contact
+    F-curves and the figures on armature.poise. Returns a dict of what happened."""
+    if job.result is None:
+        raise PoiseError("The bake has not been generated")
+    module = _native()
+    scene = context.scene
+    armature, empty, rest, result = job.armature, job.empty, job.rest, job.result
+    t0, fps, start, count, count30, matrix, headings = (
+        job.t0, job.fps, job.start, job.count, job.count30, job.matrix, job.headings)
+    at_30 = count30 == count and abs(fps - RIG_FPS) < 1e-9  # scene frames are the 30 fps samples
+    frames, root, rotations, contacts = scene_poses(context, job)
     location, basis = rest.to_pose_bones(root, rotations)
     action = action_io.build_rig_action(armature.name + BAKE_SUFFIX, armature, frames,
                                         location, basis)
     try:
-        # Each foot's contact (gait_metrics.h), one F-curve per foot on the
-        # armature's own properties, at the scene frames (the nearest 30 fps
-        # sample), stepped.
-        nearest = np.clip(np.rint((frames - start) * RIG_FPS / fps).astype(int), 0, count30 - 1)
-        contacts = np.asarray(result["contacts"])[nearest]
+        # Each foot's contact, one F-curve per foot on the armature's own
+        # properties, at the scene frames, stepped.
         bag = action_io.channelbag(action, armature)
         for side, prop in enumerate(CONTACT_PROPERTIES):
             action_io.write_fcurve(bag, '["%s"]' % prop, 0, frames,

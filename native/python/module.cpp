@@ -47,6 +47,9 @@
 namespace py = pybind11;
 
 namespace poise {
+// The target functions (bake onto another armature), in target_module.cpp.
+void DefineTargetFunctions(py::module_& m);
+
 namespace {
 
 // One value per rig joint, in rig order, from a function of the joint index.
@@ -547,6 +550,8 @@ PYBIND11_MODULE(_poise, m) {
   m.def("forward_kinematics", &ForwardKinematicsArrays, py::arg("rest_offsets"),
         py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
         "(joints (N, 15, 3), tails (N, 15, 3)): world positions of every joint and tail.");
+
+  DefineTargetFunctions(m);
 
   py::dict info;
   info["python"] = std::to_string(PY_MAJOR_VERSION) + "." + std::to_string(PY_MINOR_VERSION);

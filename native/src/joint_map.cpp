@@ -314,6 +314,20 @@ JointMap DetectJointMap(const BvhDocument& doc) {
   return map;
 }
 
+JointMap DetectPartialJointMap(const BvhDocument& doc) {
+  JointMap map;
+  map.family = DetectFamily(doc);
+  MapByNames(doc, &map);
+  MapByHeuristics(doc, &map);
+  if (map.family.empty()) map.family = "heuristic";
+  const bool chest_known = map.joints[kHips] >= 0 && map.joints[kSpine] >= 0 &&
+                           map.joints[kHead] >= 0 && map.joints[kLeftArm] >= 0 &&
+                           map.joints[kRightArm] >= 0;
+  if (chest_known) UseChestForSpine(doc, &map);
+  ResolveTails(doc, &map);
+  return map;
+}
+
 JointMap DetectJointMap(const BvhDocument& doc, const std::string& user_map_path) {
   const std::string where = user_map_path + ": ";
   std::ifstream in(user_map_path);

@@ -36,6 +36,7 @@ poise_core_test(resample_test resample_test.cpp)
 poise_core_test(foot_lock_test foot_lock_test.cpp)
 poise_core_test(crouch_variant_test crouch_variant_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
+poise_core_test(target_retarget_test target_retarget_test.cpp)
 
 add_test(NAME cli_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:poise> ${POISE_FIXTURES_DIR})

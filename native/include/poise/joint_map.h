@@ -52,6 +52,12 @@ class JointMapError : public std::runtime_error {
 // Detects the family and builds the map. Throws JointMapError.
 JointMap DetectJointMap(const BvhDocument& doc);
 
+// The same detection without the completeness check: rig joints nothing
+// fits keep -1 (for armatures whose map the user finishes by hand, see
+// target_map.h). The spine is moved to the chest and tails are found only
+// where the joints they need are mapped. Never throws.
+JointMap DetectPartialJointMap(const BvhDocument& doc);
+
 // Detects, then applies the user's JSON map file on top. Throws
 // JointMapError (bad JSON, unknown rig or source joint names: named in the
 // message with the file).

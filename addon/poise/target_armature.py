@@ -1,0 +1,93 @@
+"""A target armature as the core reads it (native/include/poise/target_skeleton.h).
+
+Bones are listed parents first. Everything is given in the space of the
+Poise rig's armature (the generator's world: metres, Z up, the floor at
+z = 0), so the target may stand, face and be placed anywhere in the scene.
+The reference pose is the target's rest pose, or the pose the user stored
+with "Current pose is the reference" (target_ui.py), as armature-space
+pose-bone matrices. The rest pose itself is only ever read.
+"""
+
+import json
+
+import numpy as np
+
+from . import target_math
+from .rig_armature import PoiseError
+
+
+def bone_order(obj):
+    """Bone names, parents before children (by depth, then as Blender lists them)."""
+    bones = obj.data.bones
+
+    def depth(bone):
+        d = 0
+        while bone.parent is not None:
+            bone, d = bone.parent, d + 1
+        return d
+
+    return [b.name for b in sorted(bones, key=depth)]
+
+
+def stored_reference(obj):
+    """{bone: (4, 4) armature-space matrix} of the stored reference pose, or None."""
+    text = obj.poise_target.reference_pose if hasattr(obj, "poise_target") else ""
+    if not text:
+        return None
+    data = json.loads(text)
+    return {name: np.array(values, dtype=float).reshape(4, 4) for name, values in data.items()}
+
+
+def current_pose_matrices(obj):
+    """The text stored by "Current pose is the reference": every pose bone's
+    armature-space matrix."""
+    return json.dumps({pb.name: [v for row in pb.matrix for v in row] for pb in obj.pose.bones})
+
+
+class TargetArmature:
+    """Bones of `obj` in parents-first order, their rest (armature space) and
+    their reference pose in the rig's space (`to_rig`: (4, 4) from the target's
+    armature space into the rig's, i.e. rig.matrix_world^-1 @ obj.matrix_world)."""
+
+    def __init__(self, obj, to_rig):
+        self.obj = obj
+        self.names = bone_order(obj)
+        self.index = {name: i for i, name in enumerate(self.names)}
+        bones = obj.data.bones
+        self.bones = [bones[name] for name in self.names]
+        self.parents = [self.index[b.parent.name] if b.parent is not None else -1
+                        for b in self.bones]
+        self.rest = np.array([np.array(b.matrix_local) for b in self.bones], dtype=float)
+        self.lengths = np.array([b.length for b in self.bones], dtype=float)
+        reference = stored_reference(obj)
+        if reference is not None:
+            missing = [name for name in self.names if name not in reference]
+            if missing:
+                raise PoiseError("The reference pose stored on '%s' has no bone '%s' (bones were "
+                                 "added since): set the reference again, or clear it"
+                                 % (obj.name, missing[0]))
+            ref = np.array([reference[name] for name in self.names])
+        else:
+            ref = self.rest
+        self.reference = ref  # armature space, (B, 4, 4)
+        self.to_rig = np.asarray(to_rig, dtype=float)
+        in_rig = self.to_rig @ ref
+        rotation = in_rig[:, :3, :3] / np.linalg.norm(in_rig[:, :3, :3], axis=1, keepdims=True)
+        self.heads = in_rig[:, :3, 3]
+        # A bone's tail is its head plus its length along its own Y.
+        self.tails = self.heads + rotation[:, :, 1] * self.lengths[:, None]
+        self.rotations = target_math.matrix_to_quat(rotation)
+
+    def skeleton_arguments(self):
+        """(names, parents, heads, tails, rotations) for the _poise target functions."""
+        return self.names, self.parents, self.heads, self.tails, self.rotations
+
+    def children(self, bone):
+        return [i for i, p in enumerate(self.parents) if p == bone]
+
+    def ancestors(self, bone):
+        out = []
+        while self.parents[bone] >= 0:
+            bone = self.parents[bone]
+            out.append(bone)
+        return out

@@ -1,0 +1,246 @@
+"""Baking onto the animator's own armature (issue 20).
+
+The Poise rig and its bake stay the source: a bake with a target generates
+the rig's motion as always, then puts it on the target armature (any bones,
+rest pose, rolls and proportions; target_retarget.h), as one new action on
+the target. The bake changes the scene only once everything that can fail
+has been done: prepare() checks the target and its map before generating,
+finish() builds the target's action before the rig's is written, and
+assigns it last.
+"""
+
+import json
+
+import bpy
+import numpy as np
+
+from . import action_io, core, target_detect, target_map, target_pose
+from .rig_armature import PoiseError
+from .rig_math import JOINTS
+from .target_armature import TargetArmature
+
+# Rig joint -> index, for the map's rows.
+_JOINT_INDEX = {j: i for i, j in enumerate(JOINTS)}
+
+
+class TargetPlan:
+    """What prepare() found: the target, its bones in the rig's space, the map
+    as bone indices, and which bones and channels the bake will key."""
+
+    def __init__(self, **fields):
+        self.__dict__.update(fields)
+
+
+def find_target(context, name, rig):
+    """The target armature called `name`, or None for the rig itself ('' or
+    the rig's own name)."""
+    if not name:
+        return None
+    obj = bpy.data.objects.get(name)
+    if obj is None or name not in context.scene.objects:
+        raise PoiseError("Target '%s' is not an object of this scene: choose the target "
+                         "armature in the Poise panel (or leave it empty for the Poise rig)"
+                         % name)
+    if obj.type != 'ARMATURE':
+        raise PoiseError("Target '%s' is a %s, not an armature: choose an armature"
+                         % (name, obj.type.lower()))
+    if obj == rig:
+        return None
+    return obj
+
+
+def stored_map(obj):
+    """(joints, tails) of the map stored on the target (its Target panel
+    rows), or None when it has none yet."""
+    rows = obj.poise_target.joints
+    if len(rows) == 0:
+        return None
+    joints = {row.joint: row.bone for row in rows}
+    tails = {row.joint: row.tail for row in rows if row.joint in target_map.END_JOINTS}
+    return joints, tails
+
+
+def store_map(obj, joints, tails, source="", switches=None):
+    """Writes a map into the target's rows (one per rig joint), and the
+    switches it keys when given."""
+    settings = obj.poise_target
+    if switches is not None:
+        settings.switches = json.dumps(switches)
+    settings.joints.clear()
+    for j in JOINTS:
+        row = settings.joints.add()
+        row.joint = j
+        row.bone = joints.get(j, "") or ""
+        row.tail = (tails.get(j, "") or "") if j in target_map.END_JOINTS else ""
+    if source:
+        settings.map_source = source
+
+
+def _check_map(obj, joints, tails):
+    names = [b.name for b in obj.data.bones]
+    for j, problem in target_map.problems(joints, names).items():
+        if problem == "missing":
+            raise PoiseError("No bone of '%s' is mapped to rig joint %s: pick one in the Poise "
+                             "panel's Target bone map, or load a preset" % (obj.name, j))
+        if problem == "no such bone":
+            raise PoiseError("Bone '%s' (mapped to %s) does not exist in armature '%s': pick "
+                             "another in the Target bone map, or load a preset"
+                             % (joints[j], j, obj.name))
+        if problem:
+            raise PoiseError("Bone '%s' of '%s' is mapped to %s and %s: map each rig joint to "
+                             "its own bone" % (joints[j], obj.name, j, problem[len("also "):]))
+    for j, point in tails.items():
+        if not point:
+            continue
+        bone = point[:-len(target_map.END_SUFFIX)] if point.endswith(target_map.END_SUFFIX) \
+            else point
+        if bone not in obj.data.bones:
+            raise PoiseError("Bone '%s' (the end point of %s) does not exist in armature '%s': "
+                             "clear it or pick another in the Target bone map"
+                             % (bone, j, obj.name))
+
+
+def _switches(obj, switches):
+    """[(bone, property, value)] of a map's switches (Rigify's IK_FK to FK)
+    that the armature has."""
+    out = []
+    for bone, props in switches.items():
+        pb = obj.pose.bones.get(bone)
+        for prop, value in props.items():
+            if pb is not None and prop in pb.keys():
+                out.append((bone, prop, float(value)))
+    return out
+
+
+def prepare(context, name, job, report=core.print_report):
+    """Checks the target called `name` for a bake of `job` (core.BakeJob);
+    returns a TargetPlan, or None when the target is the rig itself. Raises
+    PoiseError naming the armature and bone; changes nothing."""
+    obj = find_target(context, name, job.armature)
+    if obj is None:
+        return None
+    core.check_units(context.scene, obj)
+    stored = stored_map(obj)
+    if stored is not None:
+        joints, tails = stored
+        source = obj.poise_target.map_source or "the Target bone map"
+        text = obj.poise_target.switches
+        switches = json.loads(text) if text else {}
+    else:
+        found = target_detect.detect(obj)
+        joints, tails, source, switches = (found["joints"], found["tails"], found["source"],
+                                           found["switches"])
+    _check_map(obj, joints, tails)
+    module = core._native()
+    rig_matrix = job.matrix
+    armature = TargetArmature(obj, np.linalg.inv(rig_matrix) @ np.array(obj.matrix_world))
+    bones = [armature.index[joints[j]] for j in JOINTS]
+    ends = [target_map.point_of(tails.get(j, ""), armature.index)
+            if j in target_map.END_JOINTS else (-1, False) for j in JOINTS]
+    message = module.check_target_map(*armature.skeleton_arguments(), bones, ends)
+    if message:
+        raise PoiseError("Target '%s': %s" % (obj.name, message))
+    for j, b in zip(JOINTS, bones):
+        con = target_detect.constrained(obj, armature.names[b])
+        if con is not None:
+            raise PoiseError("Bone '%s' of '%s' (mapped to %s) has a %s constraint ('%s') that "
+                             "would override Poise's keys: map the bones its controls drive "
+                             "(e.g. the Rigify FK controls preset), or mute the constraint"
+                             % (armature.names[b], obj.name, j, con.type.replace("_", " ").title(),
+                                con.name))
+    # Which bones the rig drives: one frame of the rig at rest tells.
+    rest = job.rest
+    probe = module.retarget_to_target(rest.offsets, rest.end_offsets, rest.offsets[:1],
+                                      np.tile([1.0, 0.0, 0.0, 0.0], (1, len(JOINTS), 1)), None,
+                                      *armature.skeleton_arguments(), bones, ends,
+                                      replant_feet=False)
+    driven = [b for b, kind in enumerate(probe["kinds"]) if kind != "rigid"]
+    hips = bones[_JOINT_INDEX["Hips"]]
+    mode, carrier = target_pose.choose_root_motion(obj, armature, hips,
+                                                   obj.poise_target.root_motion)
+    channels = target_pose.ChannelPlan(obj, armature, driven, mode, carrier, hips)
+    return TargetPlan(obj=obj, armature=armature, joints=joints, tails=tails, source=source,
+                      detected=stored is None, bones=bones, ends=ends, channels=channels,
+                      switch_map=switches, switches=_switches(obj, switches),
+                      replant=obj.poise_target.replant_feet)
+
+
+def solve(context, job, plan):
+    """The target's motion and keys for a generated job: (frames, motion dict,
+    keys, object matrices). Reads the scene, changes nothing."""
+    module = core._native()
+    frames, root, rotations, contacts = core.scene_poses(context, job)
+    rest = job.rest
+    motion = module.retarget_to_target(rest.offsets, rest.end_offsets, root, rotations,
+                                       contacts if plan.replant else None,
+                                       *plan.armature.skeleton_arguments(), plan.bones,
+                                       plan.ends, replant_feet=plan.replant)
+    headings = module.facing_headings(rest.offsets, rest.end_offsets, root, rotations)
+    keys, objects = target_pose.solve_keys(plan.channels, motion, job.matrix, headings)
+    return frames, motion, keys, objects
+
+
+def finish(context, job, plan, report=core.print_report):
+    """Writes a generated job: the target's action (when there is a target)
+    and the rig's bake (core.finish_bake). Returns core.finish_bake's dict,
+    with "target" (a dict) when there is one."""
+    if plan is None:
+        return core.finish_bake(context, job, report)
+    if job.result is None:
+        raise PoiseError("The bake has not been generated")
+    obj = plan.obj
+    frames, motion, keys, _ = solve(context, job, plan)
+    action = target_pose.write_action(obj, obj.name + core.BAKE_SUFFIX, frames, keys,
+                                      plan.switches)
+    try:
+        result = core.finish_bake(context, job, report)
+    except Exception:
+        bpy.data.actions.remove(action)
+        raise
+    # Nothing can fail from here on.
+    previous = action_io.assign_action(obj, action, bake_prefix=obj.name + core.BAKE_SUFFIX)
+    if plan.detected:
+        store_map(obj, plan.joints, plan.tails, plan.source, plan.switch_map)
+    keyed = len(plan.channels.keyed)
+    settings = obj.poise_target
+    settings.bake_action = action.name
+    settings.bake_summary = (
+        "%d bones keyed; scale %.3f; root motion on %s; feet re-planted on %d frames "
+        "(up to %.1f cm)" % (keyed, motion["scale"], _mode_name(plan.channels),
+                             motion["corrected_frames"], motion["max_correction_m"] * 100))
+    report('INFO', "Put the bake on '%s' as '%s' (map: %s): %s%s"
+           % (obj.name, action.name, plan.source, settings.bake_summary,
+              "; previous action '%s' kept" % previous.name if previous else ""))
+    result["target"] = {
+        "object": obj, "action": action, "previous_action": previous, "scale": motion["scale"],
+        "origin": motion["origin"], "rig_hips_height": motion["rig_hips_height"],
+        "target_hips_height": motion["target_hips_height"], "keyed": keyed,
+        "root_motion": plan.channels.mode, "corrected_frames": motion["corrected_frames"],
+        "max_correction_m": motion["max_correction_m"], "map_source": plan.source,
+        "joints": dict(plan.joints), "tails": dict(plan.tails),
+    }
+    return result
+
+
+def _mode_name(channels):
+    if channels.mode == 'ROOT_BONE':
+        return "root bone '%s'" % channels.armature.names[channels.carrier]
+    if channels.mode == 'OBJECT':
+        return "the object"
+    return "hips bone '%s'" % channels.armature.names[channels.hips]
+
+
+def bake(context, target="", armature=None, model_path="", start_pose='STANDING',
+         frame_start=None, frame_end=None, foot_locking=False, report=core.print_report):
+    """core.bake, with the motion also put on `target` (an armature's name;
+    '' or the rig's name: the rig only)."""
+    job = core.prepare_bake(context, armature, model_path, start_pose, frame_start, frame_end,
+                            foot_locking, report)
+    plan = prepare(context, target, job, report)
+    wm = context.window_manager
+    wm.progress_begin(0, job.count30)
+    try:
+        job.generate(progress=lambda done, total: wm.progress_update(done))
+    finally:
+        wm.progress_end()
+    return finish(context, job, plan, report)

@@ -1,0 +1,268 @@
+"""From the core's world-space result to a target armature's keys.
+
+The core (native/include/poise/target_retarget.h) gives every target bone's
+world rotation and head per frame, in the rig's space. Here they become what
+Blender animates, bone by bone, parents first, each against the pose its
+parent really has (after that parent's own locks):
+
+    pose[b] = pose[parent] @ (rest[parent]^-1 @ rest[b]) @ basis[b]
+
+so basis[b] is what puts the bone where the core wants it. Each bone is keyed
+in its own rotation mode (quaternion, any Euler order, axis-angle); a locked
+rotation or location channel keeps its current value and is not keyed. The
+rest pose is never touched.
+
+Which bones are keyed: the bones the rig drives (mapped, and the lower-spine
+and neck bones that share a bend), the bone or object that carries the root
+motion, and every bone above them, at rest (a clavicle, a twist bone between
+the upper arm and the forearm, a root bone): so the result does not depend on
+how those bones were posed. Bones below (fingers, face, twist bones off the
+chain) keep what they have.
+"""
+
+import bpy
+import mathutils
+import numpy as np
+
+from . import action_io, rig_math, target_math
+from .rig_armature import PoiseError
+
+# Root motion: where the travel goes.
+ROOT_MOTION = (
+    ('AUTO', "As set up", "On the root bone when the hips have one above them, else on the "
+     "armature object when its location is animated, else on the hips bone"),
+    ('ROOT_BONE', "Root bone", "Travel and facing on the bone at the top of the hips' "
+     "hierarchy; the hips keep the bob and sway"),
+    ('OBJECT', "Object", "Travel and facing on the armature object's location and rotation"),
+    ('HIPS', "Hips bone", "Everything on the hips bone's location and rotation"),
+)
+
+
+def bone_path(name, prop):
+    return 'pose.bones["%s"].%s' % (bpy.utils.escape_identifier(name), prop)
+
+
+def choose_root_motion(obj, armature, hips, wanted):
+    """(mode, carrier bone index or -1) for `wanted` ('AUTO' or a mode), or
+    PoiseError saying why it cannot be used."""
+    top = armature.ancestors(hips)[-1] if armature.parents[hips] >= 0 else -1
+    if wanted == 'AUTO':
+        if top >= 0:
+            wanted = 'ROOT_BONE'
+        elif any(fc.data_path == "location" for fc in action_io.fcurves(obj)):
+            wanted = 'OBJECT'
+        else:
+            wanted = 'HIPS'
+    if wanted == 'ROOT_BONE':
+        if top < 0:
+            raise PoiseError("Root motion on a root bone: armature '%s' has no bone above its "
+                             "hips bone '%s'; choose Hips bone or Object"
+                             % (obj.name, armature.names[hips]))
+        bone = armature.bones[top]
+        if bone.use_connect:
+            raise PoiseError("Root bone '%s' of '%s' is connected and cannot move; choose "
+                             "Object or Hips bone" % (bone.name, obj.name))
+        return wanted, top
+    if wanted == 'OBJECT' and obj.parent is not None:
+        raise PoiseError("Root motion on the object: armature '%s' has a parent ('%s'); clear "
+                         "it (Alt+P) or choose Root bone or Hips bone"
+                         % (obj.name, obj.parent.name))
+    return wanted, -1
+
+
+class ChannelPlan:
+    """Which bones are keyed and how (from prepare, before anything is made)."""
+
+    def __init__(self, obj, armature, mapped, mode, carrier, hips):
+        self.obj, self.armature, self.mode, self.carrier, self.hips = (obj, armature, mode,
+                                                                       carrier, hips)
+        self.driven = sorted(mapped)  # bones whose world rotation the core gives
+        keyed = set(self.driven)
+        if carrier >= 0:
+            keyed.add(carrier)
+        for b in list(keyed):
+            keyed.update(armature.ancestors(b))
+        self.keyed = sorted(keyed)  # bone indices are parents first
+        self.at_rest = sorted(keyed - set(self.driven) - {carrier})
+        self.pose_bones = [obj.pose.bones[name] for name in armature.names]
+        hips_bone = armature.bones[hips]
+        if hips_bone.use_connect:
+            raise PoiseError("Hips bone '%s' of '%s' is connected to its parent and cannot "
+                             "move: map a hips bone that is not connected"
+                             % (hips_bone.name, obj.name))
+        for b in self.keyed:
+            pb = self.pose_bones[b]
+            if not armature.bones[b].use_inherit_rotation:
+                raise PoiseError("Bone '%s' of '%s' does not inherit its parent's rotation; "
+                                 "Poise keys bones that do (turn on Inherit Rotation, or map "
+                                 "another bone)" % (pb.name, obj.name))
+        located = [hips] + ([carrier] if mode == 'ROOT_BONE' else [])
+        for b in located:
+            pb = self.pose_bones[b]
+            if all(pb.lock_location):
+                raise PoiseError("Bone '%s' of '%s' has its location locked, so it cannot "
+                                 "carry the root's path: unlock it, or set Root motion to "
+                                 "Object" % (pb.name, obj.name))
+        self.located = located
+
+
+def _rotation_channels(pb, basis_rotation):
+    """(data path suffix, values (N, k), keyed components) for pose bone `pb`
+    from basis rotations (N, 3, 3), in its rotation mode, its locked
+    components at their current values; and the rotations those channels
+    really give (N, 3, 3)."""
+    q = rig_math.make_continuous(target_math.matrix_to_quat(basis_rotation))
+    mode = pb.rotation_mode
+    locks = tuple(pb.lock_rotation)
+    if mode == 'QUATERNION':
+        if any(locks):
+            current = pb.rotation_quaternion.to_euler('XYZ')
+            eulers = _eulers(q, 'XYZ', current)
+            for i in range(3):
+                if locks[i]:
+                    eulers[:, i] = current[i]
+            q = rig_math.make_continuous(np.array(
+                [tuple(mathutils.Euler(e, 'XYZ').to_quaternion()) for e in eulers]))
+        return "rotation_quaternion", q, (0, 1, 2, 3), target_math.quat_to_matrix(q)
+    if mode == 'AXIS_ANGLE':
+        angle = 2.0 * np.arccos(np.clip(q[:, 0], -1.0, 1.0))
+        axis = q[:, 1:].copy()
+        norm = np.linalg.norm(axis, axis=1)
+        axis[norm < 1e-12] = (0.0, 1.0, 0.0)
+        axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+        values = np.concatenate([angle[:, None], axis], axis=1)
+        return "rotation_axis_angle", values, (0, 1, 2, 3), target_math.quat_to_matrix(q)
+    current = pb.rotation_euler
+    eulers = _eulers(q, mode, current)
+    keyed = tuple(i for i in range(3) if not locks[i])
+    for i in range(3):
+        if locks[i]:
+            eulers[:, i] = current[i]
+    matrices = np.array([np.array(mathutils.Euler(e, mode).to_matrix()) for e in eulers])
+    return "rotation_euler", eulers, keyed, matrices
+
+
+def _eulers(q, mode, start):
+    """Euler angles (N, 3) of quaternions in `mode`, each compatible with the
+    previous (no 360-degree jumps), the first with `start`."""
+    out = np.empty((len(q), 3))
+    previous = mathutils.Euler(tuple(start), mode)
+    for f, value in enumerate(q):
+        e = mathutils.Quaternion(value).to_euler(mode, previous)
+        out[f] = tuple(e)
+        previous = e
+    return out
+
+
+def _object_rotation_channels(obj, rotation):
+    """The object's rotation channels (data path, values, components) for
+    world rotations (N, 3, 3)."""
+    q = rig_math.make_continuous(target_math.matrix_to_quat(rotation))
+    mode = obj.rotation_mode
+    if mode == 'QUATERNION':
+        return "rotation_quaternion", q, (0, 1, 2, 3)
+    if mode == 'AXIS_ANGLE':
+        angle = 2.0 * np.arccos(np.clip(q[:, 0], -1.0, 1.0))
+        axis = q[:, 1:] / np.maximum(np.linalg.norm(q[:, 1:], axis=1, keepdims=True), 1e-12)
+        return "rotation_axis_angle", np.concatenate([angle[:, None], axis], axis=1), (0, 1, 2, 3)
+    return "rotation_euler", _eulers(q, mode, obj.rotation_euler), (0, 1, 2)
+
+
+class TargetKeys:
+    """Everything one target bake writes: per data path, (index, values)."""
+
+    def __init__(self):
+        self.curves = []  # (data_path, index, values (N,), group)
+
+    def add(self, data_path, values, components, group):
+        for i in components:
+            self.curves.append((data_path, i, np.asarray(values)[:, i], group))
+
+
+def solve_keys(plan, motion, rig_matrix, headings):
+    """TargetKeys for the core's result `motion` (dict from
+    _poise.retarget_to_target, rig space), `rig_matrix` the rig's world
+    matrix, `headings` (N,) the rig's facing per frame (radians about Z, rig
+    space). Also returns the object's world matrices per frame (N, 4, 4)."""
+    armature, obj = plan.armature, plan.obj
+    rotations, heads = np.asarray(motion["rotations"]), np.asarray(motion["heads"])
+    n = len(rotations)
+    rig = np.asarray(rig_matrix, dtype=float)
+    obj0 = np.array(obj.matrix_world, dtype=float)
+    to_rig = armature.to_rig
+
+    # Root motion: the reference pose moved onto the frame's ground point and
+    # turned to the frame's facing, in the rig's space.
+    ground = heads[:, plan.hips].copy()
+    ground[:, 2] = 0.0
+    ground_ref = armature.heads[plan.hips].copy()
+    ground_ref[2] = 0.0
+    body_yaw = target_math.yaw_of(target_math.quat_to_matrix(motion["body_align"]))
+    move = target_math.transform(target_math.yaw_about_z(np.asarray(headings) + body_yaw),
+                                 ground)
+    move = move @ target_math.transform(np.eye(3), -ground_ref)
+    if plan.mode == 'OBJECT':
+        objects = rig @ move @ np.linalg.inv(rig) @ obj0
+    else:
+        objects = np.repeat(obj0[None], n, axis=0)
+    to_armature = np.linalg.inv(objects) @ rig  # rig space -> armature space, per frame
+
+    keys = TargetKeys()
+    rest = armature.rest
+    pose = {}
+    driven = set(plan.driven)
+    for b in range(len(armature.names)):
+        parent = armature.parents[b]
+        rel = rest[b] if parent < 0 else np.linalg.inv(rest[parent]) @ rest[b]
+        parent_pose = pose[parent] if parent >= 0 else np.eye(4)
+        pb = plan.pose_bones[b]
+        if b in driven or b == plan.carrier:
+            if b in driven:
+                desired = to_armature @ target_math.transform(
+                    target_math.quat_to_matrix(rotations[:, b]), heads[:, b])
+            else:  # the root bone: its reference, carried along
+                desired = to_armature @ move @ to_rig @ armature.reference[b]
+            basis = np.linalg.inv(rel) @ np.linalg.inv(parent_pose) @ desired
+            path, values, components, actual_rotation = _rotation_channels(pb, basis[:, :3, :3])
+            keys.add(bone_path(pb.name, path), values, components, pb.name)
+            location = np.tile(np.array(pb.location, dtype=float), (n, 1))
+            if b in plan.located:
+                free = tuple(i for i in range(3) if not pb.lock_location[i])
+                location[:, free] = basis[:, :3, 3][:, free]
+                keys.add(bone_path(pb.name, "location"), location, free, pb.name)
+            actual = target_math.transform(actual_rotation, location)
+        elif b in plan.at_rest:
+            path, values, components, actual_rotation = _rotation_channels(
+                pb, np.tile(np.eye(3), (n, 1, 1)))
+            keys.add(bone_path(pb.name, path), values, components, pb.name)
+            keys.add(bone_path(pb.name, "location"), np.zeros((n, 3)),
+                     tuple(i for i in range(3) if not pb.lock_location[i]), pb.name)
+            actual = target_math.transform(actual_rotation, np.zeros((n, 3)))
+        else:
+            actual = np.repeat(np.array(pb.matrix_basis, dtype=float)[None], n, axis=0)
+        pose[b] = parent_pose @ rel @ actual
+    if plan.mode == 'OBJECT':
+        keys.add("location", objects[:, :3, 3], (0, 1, 2), "Object Transforms")
+        path, values, components = _object_rotation_channels(obj, objects[:, :3, :3])
+        keys.add(path, values, components, "Object Transforms")
+    return keys, objects
+
+
+def write_action(obj, name, frames, keys, switches=()):
+    """A new action for `obj` holding `keys` at `frames`, and the constant
+    switches [(bone, property, value)] (e.g. Rigify's IK_FK set to FK). On any
+    failure the half-built action is removed."""
+    action = action_io.new_action(name, obj)
+    try:
+        bag = action_io.channelbag(action, obj)
+        for data_path, index, values, group in keys.curves:
+            action_io.write_fcurve(bag, data_path, index, frames, values, group)
+        for bone, prop, value in switches:
+            path = 'pose.bones["%s"]["%s"]' % (bpy.utils.escape_identifier(bone),
+                                               bpy.utils.escape_identifier(prop))
+            action_io.write_fcurve(bag, path, 0, frames[[0, -1]], np.full(2, float(value)),
+                                   bone, interpolation='CONSTANT')
+    except Exception:
+        bpy.data.actions.remove(action)
+        raise
+    return action

@@ -1,0 +1,281 @@
+"""The Target part of the Poise panel: which armature a bake goes onto, its
+bone map (an editable list with bone search, missing and duplicate rows
+flagged), presets, the reference pose and the root motion.
+
+Data: Scene.poise_target.armature is the target the panel's Bake uses (empty:
+the Poise rig); each target armature keeps its own map and options in
+Object.poise_target.
+"""
+
+import bpy
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, IntProperty,
+                       PointerProperty, StringProperty)
+from bpy_extras.io_utils import ExportHelper, ImportHelper
+
+from . import target_armature, target_bake, target_detect, target_map, target_pose
+from .rig_armature import PoiseError
+from .rig_math import JOINTS
+
+
+def _is_target(_self, obj):
+    return obj.type == 'ARMATURE' and obj.poise.role != 'RIG'
+
+
+class PoiseTargetJoint(bpy.types.PropertyGroup):
+    joint: StringProperty(name="Rig joint")
+    bone: StringProperty(name="Bone", description="The target's bone that follows this rig joint")
+    tail: StringProperty(
+        name="End point", description="Head, hands and feet: the bone whose head is the end "
+        "point (top of the head, hand or toe tip), or BONE/end for a bone's tail; empty: the "
+        "mapped bone's own tail")
+
+
+class PoiseTargetSettings(bpy.types.PropertyGroup):
+    """On a target armature: its map and bake options."""
+    joints: CollectionProperty(type=PoiseTargetJoint)
+    active_joint: IntProperty(default=0)
+    map_source: StringProperty(name="Map from", description="Where the map came from")
+    switches: StringProperty(description="JSON {bone: {property: value}} keyed with each bake "
+                             "(a preset's IK/FK switches)")
+    reference_pose: StringProperty(description="JSON of the stored reference pose (pose-bone "
+                                   "matrices); empty: the rest pose is the reference")
+    root_motion: EnumProperty(name="Root motion", items=target_pose.ROOT_MOTION, default='AUTO')
+    replant_feet: BoolProperty(name="Re-plant feet", default=True,
+                               description="Move the target's ankles by leg IK so that they stand "
+                               "still where the bake plants the rig's feet")
+    bake_action: StringProperty(name="Action")
+    bake_summary: StringProperty(name="Last bake")
+
+
+class PoiseTargetScene(bpy.types.PropertyGroup):
+    armature: PointerProperty(
+        name="Target", type=bpy.types.Object, poll=_is_target,
+        description="Armature the bake is put on (your character); empty: the Poise rig itself")
+
+
+def panel_target(context):
+    """The target armature the panel edits, or None."""
+    target = context.scene.poise_target.armature
+    return target if target is not None and target.name in context.scene.objects else None
+
+
+def _run(operator, function):
+    try:
+        function()
+    except (PoiseError, target_map.MapError) as e:
+        operator.report({'ERROR'}, str(e))
+        return {'CANCELLED'}
+    return {'FINISHED'}
+
+
+class _TargetOperator:
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode != 'OBJECT':
+            cls.poll_message_set("Switch to Object Mode first")
+            return False
+        if panel_target(context) is None:
+            cls.poll_message_set("Choose a Target armature first")
+            return False
+        return True
+
+
+class POISE_OT_target_detect_map(_TargetOperator, bpy.types.Operator):
+    """Fill the bone map automatically: a shipped preset that fits, else from the bone names"""
+    bl_idname = "poise.target_detect_map"
+    bl_label = "Detect Map"
+
+    def execute(self, context):
+        target = panel_target(context)
+
+        def detect():
+            found = target_detect.detect(target)
+            target_bake.store_map(target, found["joints"], found["tails"], found["source"],
+                                  found["switches"])
+            self.report({'INFO'}, "Bone map of '%s': %s" % (target.name, found["source"]))
+        return _run(self, detect)
+
+
+def apply_preset(target, path):
+    """Loads the map file at `path` into the target's rows (the first existing
+    bone where the preset lists several). Returns how many rig joints it put
+    on existing bones."""
+    data = target_map.read_map(path)
+    names = [b.name for b in target.data.bones]
+    joints, tails = target_map.resolve(data, names)
+    target_bake.store_map(target, joints, tails,
+                          "preset '%s'" % data.get("name", bpy.path.basename(path)),
+                          data.get("switches", {}))
+    return target_map.matched_joints(data, names)
+
+
+def _preset_items(_self, _context):
+    return [(key, title, description) for key, title, description in
+            target_map.shipped_presets()]
+
+
+class POISE_OT_target_load_preset(_TargetOperator, bpy.types.Operator):
+    """Load a shipped bone map preset into the Target bone map"""
+    bl_idname = "poise.target_load_preset"
+    bl_label = "Load Preset"
+
+    preset: EnumProperty(name="Preset", items=_preset_items)
+
+    def execute(self, context):
+        target = panel_target(context)
+
+        def load():
+            found = apply_preset(target, target_map.preset_path(self.preset))
+            level = 'INFO' if found == len(JOINTS) else 'WARNING'
+            self.report({level}, "Preset mapped %d of %d rig joints onto bones of '%s'%s"
+                        % (found, len(JOINTS), target.name,
+                           "" if found == len(JOINTS) else ": fix the flagged rows"))
+        return _run(self, load)
+
+
+class POISE_OT_target_load_map(_TargetOperator, bpy.types.Operator, ImportHelper):
+    """Load a bone map saved as JSON into the Target bone map"""
+    bl_idname = "poise.target_load_map"
+    bl_label = "Load Map"
+
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.json", options={'HIDDEN'})
+
+    def execute(self, context):
+        target = panel_target(context)
+        return _run(self, lambda: apply_preset(target, self.filepath))
+
+
+class POISE_OT_target_save_map(_TargetOperator, bpy.types.Operator, ExportHelper):
+    """Save the Target bone map as JSON (a preset to load onto other characters)"""
+    bl_idname = "poise.target_save_map"
+    bl_label = "Save Map"
+    bl_options = {'REGISTER'}
+
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.json", options={'HIDDEN'})
+
+    def execute(self, context):
+        target = panel_target(context)
+
+        def save():
+            stored = target_bake.stored_map(target)
+            if stored is None:
+                raise PoiseError("'%s' has no bone map yet: Detect Map or load a preset first"
+                                 % target.name)
+            target_map.write_map(self.filepath, stored[0], stored[1], name=target.name)
+            self.report({'INFO'}, "Saved the bone map of '%s' to %s"
+                        % (target.name, self.filepath))
+        return _run(self, save)
+
+
+class POISE_OT_target_set_reference(_TargetOperator, bpy.types.Operator):
+    """Use the target's current pose as the pose it shares with the Poise rig's rest
+    (a T-pose facing -Y), instead of its rest pose"""
+    bl_idname = "poise.target_set_reference"
+    bl_label = "Current Pose Is the Reference"
+
+    def execute(self, context):
+        target = panel_target(context)
+        target.poise_target.reference_pose = target_armature.current_pose_matrices(target)
+        self.report({'INFO'}, "The current pose of '%s' is its reference" % target.name)
+        return {'FINISHED'}
+
+
+class POISE_OT_target_clear_reference(_TargetOperator, bpy.types.Operator):
+    """Use the target's rest pose as its reference again"""
+    bl_idname = "poise.target_clear_reference"
+    bl_label = "Rest Pose Is the Reference"
+
+    def execute(self, context):
+        panel_target(context).poise_target.reference_pose = ""
+        return {'FINISHED'}
+
+
+class POISE_UL_target_joints(bpy.types.UIList):
+    """One row per rig joint: the target bone, searched among its bones; a row
+    whose bone is missing, unknown or used twice is flagged."""
+
+    def draw_item(self, context, layout, _data, item, _icon, _active_data, _active_prop,
+                  _index=0):
+        target = panel_target(context)
+        if target is None:
+            return
+        rows = {row.joint: row.bone for row in target.poise_target.joints}
+        problem = target_map.problems(rows, target.data.bones.keys()).get(item.joint, "")
+        row = layout.row(align=True)
+        row.alert = bool(problem)
+        row.label(text=item.joint, icon='ERROR' if problem else 'BONE_DATA')
+        row.prop_search(item, "bone", target.data, "bones", text="")
+        if problem:
+            row.label(text=problem)
+
+
+class POISE_PT_target(bpy.types.Panel):
+    bl_label = "Target"
+    bl_idname = "POISE_PT_target"
+    bl_space_type = 'VIEW_3D'
+    bl_region_type = 'UI'
+    bl_category = "Poise"
+    bl_parent_id = "POISE_PT_main"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.prop(context.scene.poise_target, "armature", text="Target")
+        target = panel_target(context)
+        if target is None:
+            layout.label(text="Bakes animate the Poise rig")
+            return
+        settings = target.poise_target
+        row = layout.row(align=True)
+        row.operator("poise.target_detect_map", icon='VIEWZOOM')
+        row.operator_menu_enum("poise.target_load_preset", "preset", text="Preset",
+                               icon='PRESET')
+        row = layout.row(align=True)
+        row.operator("poise.target_load_map", text="Load", icon='FILE_FOLDER')
+        row.operator("poise.target_save_map", text="Save", icon='FILE_TICK')
+        if settings.map_source:
+            layout.label(text="Map: %s" % settings.map_source)
+        if len(settings.joints):
+            layout.template_list("POISE_UL_target_joints", "", settings, "joints", settings,
+                                 "active_joint", rows=6)
+            if 0 <= settings.active_joint < len(settings.joints):
+                active = settings.joints[settings.active_joint]
+                if active.joint in target_map.END_JOINTS:
+                    layout.prop(active, "tail", text="End of %s" % active.joint)
+        else:
+            layout.label(text="No map yet: Bake detects one", icon='INFO')
+        col = layout.column(align=True)
+        col.prop(settings, "root_motion")
+        col.prop(settings, "replant_feet")
+        row = layout.row(align=True)
+        row.operator("poise.target_set_reference", text="Pose Is Reference")
+        row.operator("poise.target_clear_reference", text="Rest Is Reference")
+        layout.label(text="Reference: %s" % ("stored pose" if settings.reference_pose
+                                             else "rest pose"))
+        if settings.bake_summary:
+            layout.label(text=settings.bake_action, icon='ACTION')
+            for line in settings.bake_summary.split("; "):
+                layout.label(text=line)
+
+
+_CLASSES = (PoiseTargetJoint, PoiseTargetSettings, PoiseTargetScene, POISE_OT_target_detect_map,
+            POISE_OT_target_load_preset, POISE_OT_target_load_map, POISE_OT_target_save_map,
+            POISE_OT_target_set_reference, POISE_OT_target_clear_reference,
+            POISE_UL_target_joints, POISE_PT_target)
+
+
+def register():
+    for cls in _CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.Object.poise_target = PointerProperty(type=PoiseTargetSettings)
+    bpy.types.Scene.poise_target = PointerProperty(type=PoiseTargetScene)
+
+
+def unregister():
+    del bpy.types.Scene.poise_target
+    del bpy.types.Object.poise_target
+    for cls in reversed(_CLASSES):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,137 @@
+#include "poise/target_feet.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "poise/target_binding.h"
+
+namespace poise {
+namespace {
+
+using Quat = Eigen::Quaterniond;
+using Vec = Eigen::Vector3d;
+
+// Corrections smaller than this are not worth an IK solve (metres).
+constexpr double kNoCorrection = 1e-4;
+constexpr double kCountedCorrection = 1e-3;
+
+enum LegPart : unsigned char { kNotLeg, kThigh, kShin, kFoot };
+
+// Which part of the leg each bone turns with: the thigh bone and what hangs
+// from it above the shin, the shin bone and what hangs from it above the foot,
+// and the foot (its world rotation is kept).
+std::vector<LegPart> LegParts(const TargetSkeleton& t, int upleg, int calf, int foot) {
+  std::vector<LegPart> parts(t.bone_count(), kNotLeg);
+  for (int b = 0; b < t.bone_count(); ++b) {
+    if (t.IsAncestorOrSelf(foot, b)) {
+      parts[b] = kFoot;
+    } else if (t.IsAncestorOrSelf(calf, b)) {
+      parts[b] = kShin;
+    } else if (t.IsAncestorOrSelf(upleg, b)) {
+      parts[b] = kThigh;
+    }
+  }
+  return parts;
+}
+
+// Two-bone IK as leg_ik.h solves the rig's leg: the knee flexion from the
+// law of cosines about the hinge, then the whole leg swung about the hip.
+// Returns the world rotations to apply to the thigh part (first) and the shin
+// part (second).
+std::pair<Quat, Quat> SolveTwoBones(const Vec& a, const Vec& b, const Vec& c, const Vec& target,
+                                    const Vec& hinge) {
+  const double l1 = (b - a).norm(), l2 = (c - b).norm();
+  if (l1 < 1e-6 || l2 < 1e-6) return {Quat::Identity(), Quat::Identity()};
+  const double d = std::clamp((target - a).norm(), std::abs(l1 - l2) + 1e-4, (l1 + l2) * 0.995);
+  Vec axis = (c - a).cross(b - a);
+  if (axis.norm() < 0.05 * l1 * l2 || axis.dot(hinge) <= 0) axis = hinge;
+  axis.normalize();
+  const Vec thigh = b - a, shin = c - b;
+  const double flexion0 = std::atan2(axis.dot(thigh.cross(shin)), thigh.dot(shin));
+  const double knee =
+      std::acos(std::clamp((d * d - l1 * l1 - l2 * l2) / (-2 * l1 * l2), -1.0, 1.0));
+  const double flexion1 = -(M_PI - knee);
+  const Quat r1(Eigen::AngleAxisd(flexion1 - flexion0, axis));
+  const Vec ankle = b + r1 * shin;
+  const Quat r2 = Quat::FromTwoVectors(ankle - a, target - a);
+  return {r2, (r2 * r1).normalized()};
+}
+
+// Per frame, the offset to add to the ankle: set over each contact, then
+// filled in between contacts.
+std::vector<Vec> Corrections(const std::vector<Vec>& delta, const std::vector<bool>& contact) {
+  const int n = static_cast<int>(delta.size());
+  std::vector<Vec> corr(n, Vec::Constant(NAN));
+  std::vector<std::pair<int, int>> runs;
+  for (int f = 0; f < n;) {
+    if (!contact[f]) {
+      ++f;
+      continue;
+    }
+    int end = f;
+    while (end + 1 < n && contact[end + 1]) ++end;
+    // Horizontally the ankle goes where the scaled rig's is; vertically it
+    // keeps its own height above the floor (the mean difference over the
+    // contact is kept) and rises and falls as the rig's does.
+    double mean_height = 0;
+    for (int k = f; k <= end; ++k) mean_height += delta[k].z();
+    mean_height /= (end - f + 1);
+    for (int k = f; k <= end; ++k) corr[k] = delta[k] - Vec(0, 0, mean_height);
+    runs.push_back({f, end});
+    f = end + 1;
+  }
+  if (runs.empty()) return {};
+  for (int f = 0; f < runs.front().first; ++f) corr[f] = corr[runs.front().first];
+  for (size_t r = 0; r + 1 < runs.size(); ++r) {
+    const int from = runs[r].second, to = runs[r + 1].first;
+    for (int f = from + 1; f < to; ++f) {
+      const double t = static_cast<double>(f - from) / (to - from);
+      corr[f] = (1 - t) * corr[from] + t * corr[to];
+    }
+  }
+  for (int f = runs.back().second + 1; f < n; ++f) corr[f] = corr[runs.back().second];
+  return corr;
+}
+
+}  // namespace
+
+TargetFeetStats ReplantTargetFeet(const TargetSkeleton& target, const TargetMap& map,
+                                  const TargetFeetInput& input, std::vector<TargetPose>* poses) {
+  TargetFeetStats stats;
+  const int n = static_cast<int>(poses->size());
+  std::vector<bool> corrected(n, false);
+  for (int side = 0; side < 2; ++side) {
+    const int upleg = map.bones[side == 0 ? kLeftUpLeg : kRightUpLeg];
+    const int calf = map.bones[side == 0 ? kLeftLeg : kRightLeg];
+    const int foot = map.bones[side == 0 ? kLeftFoot : kRightFoot];
+    std::vector<Vec> delta(n);
+    std::vector<bool> contact(n);
+    for (int f = 0; f < n; ++f) {
+      delta[f] = input.rig_ankles[f][side] - (*poses)[f].heads[foot];
+      contact[f] = input.contacts[f][side];
+    }
+    const std::vector<Vec> corr = Corrections(delta, contact);
+    if (corr.empty()) continue;
+    const std::vector<LegPart> parts = LegParts(target, upleg, calf, foot);
+    for (int f = 0; f < n; ++f) {
+      const double size = corr[f].norm();
+      if (!(size > kNoCorrection)) continue;
+      TargetPose& pose = (*poses)[f];
+      const auto [thigh_turn, shin_turn] =
+          SolveTwoBones(pose.heads[upleg], pose.heads[calf], pose.heads[foot],
+                        pose.heads[foot] + corr[f], input.rig_knee_axes[f][side]);
+      for (int b = 0; b < target.bone_count(); ++b) {
+        if (parts[b] == kThigh) pose.rotations[b] = (thigh_turn * pose.rotations[b]).normalized();
+        if (parts[b] == kShin) pose.rotations[b] = (shin_turn * pose.rotations[b]).normalized();
+      }
+      TargetForwardKinematics(target, map.bones[kHips], pose.heads[map.bones[kHips]],
+                              pose.rotations, &pose.heads);
+      stats.max_correction_m = std::max(stats.max_correction_m, size);
+      if (size > kCountedCorrection) corrected[f] = true;
+    }
+  }
+  stats.corrected_frames = static_cast<int>(std::count(corrected.begin(), corrected.end(), true));
+  return stats;
+}
+
+}  // namespace poise

@@ -1,0 +1,110 @@
+#include "poise/target_retarget.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "poise/clip_ops.h"
+#include "poise/kinematics.h"
+#include "poise/target_feet.h"
+
+namespace poise {
+namespace {
+
+using Vec = Eigen::Vector3d;
+
+// The rig's Hips above its lowest foot point (ankle or toe tip) at rest.
+double RigHipsHeight(const RigSkeleton& rig) {
+  const RigGlobalPose rest = ForwardKinematics(rig, RigPose());
+  double low = INFINITY;
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    low = std::min({low, rest.joint_positions[foot].z(), rest.tail_positions[foot].z()});
+  }
+  return rest.joint_positions[kHips].z() - low;
+}
+
+// The target's Hips above its lowest foot point, along its own up (feet to
+// head): a reference pose need not stand along Z (a BVH whose rest lies down).
+double TargetHipsHeight(const TargetSkeleton& t, const TargetMap& map) {
+  const Vec feet = 0.5 * (t.heads[map.bones[kLeftFoot]] + t.heads[map.bones[kRightFoot]]);
+  const Vec up = (t.heads[map.bones[kHead]] - feet).normalized();
+  double low = INFINITY;
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    low = std::min({low, t.heads[map.bones[foot]].dot(up), TargetEndPoint(t, map, foot).dot(up)});
+  }
+  return t.heads[map.bones[kHips]].dot(up) - low;
+}
+
+}  // namespace
+
+Vec TargetScaling::Apply(const Vec& p) const {
+  return {origin.x() + scale * (p.x() - origin.x()), origin.y() + scale * (p.y() - origin.y()),
+          target_hips_height + scale * (p.z() - rig_hips_height)};
+}
+
+Vec TargetScaling::Invert(const Vec& p) const {
+  return {origin.x() + (p.x() - origin.x()) / scale, origin.y() + (p.y() - origin.y()) / scale,
+          rig_hips_height + (p.z() - target_hips_height) / scale};
+}
+
+double TargetLegLength(const TargetSkeleton& t, const TargetMap& map) {
+  double sum = 0;
+  for (int upleg : {kLeftUpLeg, kRightUpLeg}) {
+    const Vec& hip = t.heads[map.bones[upleg]];
+    const Vec& knee = t.heads[map.bones[upleg + 1]];
+    const Vec& ankle = t.heads[map.bones[upleg + 2]];
+    sum += (knee - hip).norm() + (ankle - knee).norm();
+  }
+  return 0.5 * sum;
+}
+
+TargetMotion RetargetToTarget(const RigClip& clip, const std::vector<std::array<bool, 2>>& contacts,
+                              const TargetSkeleton& target, const TargetMap& map,
+                              const TargetRetargetOptions& options) {
+  TargetMotion out;
+  out.binding = BindTarget(clip.skeleton, target, map);  // validates the skeleton and the map
+  if (!contacts.empty() && contacts.size() != clip.poses.size()) {
+    throw std::invalid_argument("contacts: expected one per pose (" +
+                                std::to_string(clip.poses.size()) + "), got " +
+                                std::to_string(contacts.size()));
+  }
+  const double rig_leg = LegLength(clip.skeleton), target_leg = TargetLegLength(target, map);
+  if (!(rig_leg > 1e-6) || !(target_leg > 1e-6)) {
+    throw std::invalid_argument("target: the legs of '" + target.names[map.bones[kLeftUpLeg]] +
+                                "' and '" + target.names[map.bones[kRightUpLeg]] +
+                                "' have no length; map the thigh, shin and foot bones");
+  }
+  TargetScaling& scaling = out.scaling;
+  scaling.scale = target_leg / rig_leg;
+  scaling.rig_hips_height = RigHipsHeight(clip.skeleton);
+  scaling.target_hips_height = TargetHipsHeight(target, map);
+  if (!clip.poses.empty()) scaling.origin = clip.poses.front().root_position.head<2>();
+
+  const int hips = map.bones[kHips];
+  const int n = clip.frame_count();
+  out.poses.resize(n);
+  TargetFeetInput feet;
+  feet.rig_ankles.resize(n);
+  feet.rig_knee_axes.resize(n);
+  RigGlobalPose g;
+  for (int f = 0; f < n; ++f) {
+    ForwardKinematics(clip.skeleton, clip.poses[f], &g);
+    TargetPose& pose = out.poses[f];
+    TargetWorldRotations(target, out.binding, g.rotations, &pose.rotations);
+    TargetForwardKinematics(target, hips, scaling.Apply(g.joint_positions[kHips]), pose.rotations,
+                            &pose.heads);
+    for (int side = 0; side < 2; ++side) {
+      const int upleg = side == 0 ? kLeftUpLeg : kRightUpLeg;
+      feet.rig_ankles[f][side] = scaling.Apply(g.joint_positions[upleg + 2]);
+      // The knee's hinge as leg_ik.h has it: -X of the thigh's frame.
+      feet.rig_knee_axes[f][side] = -(g.rotations[upleg] * Vec::UnitX());
+    }
+  }
+  if (options.replant_feet && !contacts.empty()) {
+    feet.contacts = contacts;
+    out.feet = ReplantTargetFeet(target, map, feet, &out.poses);
+  }
+  return out;
+}
+
+}  // namespace poise
