@@ -6,7 +6,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
-from . import core
+from . import core, target_bake
 from .properties import BAKE_SETTINGS, BakeSettings
 from .rig_armature import PoiseError
 
@@ -58,6 +58,11 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
     # Bakes running modally (from the UI); one at a time.
     running = 0
 
+    target: StringProperty(
+        name="Target", options={'SKIP_SAVE'},
+        description="Armature to put the bake on as well (your character); empty: the Poise "
+        "rig only. Not given: the Poise panel's Target")
+
     @classmethod
     def poll(cls, context):
         if not _object_mode(cls, context):
@@ -85,8 +90,15 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         return dict(model_path=s["model_path"], start_pose=s["start_pose"], frame_start=start,
                     frame_end=end, foot_locking=s["foot_locking"])
 
+    def _target(self, context):
+        if self.properties.is_property_set("target"):
+            return self.target
+        target = context.scene.poise_target.armature
+        return target.name if target is not None else ""
+
     def execute(self, context):
-        return _run(self, core.bake, context, **self._arguments(context))
+        return _run(self, target_bake.bake, context, target=self._target(context),
+                    **self._arguments(context))
 
     # From the UI: generate on a worker thread (the native generator runs
     # without the GIL), poll it on a timer, Esc sets the cancel flag.
@@ -98,6 +110,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
             self.report({level}, message)
         try:
             self._job = core.prepare_bake(context, report=report, **self._arguments(context))
+            self._plan = target_bake.prepare(context, self._target(context), self._job, report)
         except core.PoiseError as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
@@ -141,7 +154,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         def report(level, message):
             self.report({level}, message)
         try:
-            core.finish_bake(context, self._job, report=report)
+            target_bake.finish(context, self._job, self._plan, report=report)
         except core.PoiseError as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
