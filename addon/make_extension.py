@@ -137,6 +137,12 @@ def main():
         source = os.path.join(args.package_dir, name)
         if name.endswith(".py") and os.path.isfile(source):
             shutil.copy(source, os.path.join(args.stage, name))
+    # The shipped bone map presets (bakes onto other armatures).
+    presets = os.path.join(args.package_dir, "presets")
+    os.makedirs(os.path.join(args.stage, "presets"))
+    for name in sorted(os.listdir(presets)):
+        if name.endswith(".json"):
+            shutil.copy(os.path.join(presets, name), os.path.join(args.stage, "presets", name))
     with open(os.path.join(args.package_dir, "blender_manifest.toml"), encoding="utf-8") as f:
         manifest = manifest_with_wheels(f.read(), wheels)
     with open(os.path.join(args.stage, "blender_manifest.toml"), "w", encoding="utf-8") as f:

@@ -14,6 +14,9 @@ file(GLOB _sources RELATIVE ${PACKAGE_DIR} ${PACKAGE_DIR}/*.py)
 foreach(_file IN LISTS _sources)
   file(COPY ${PACKAGE_DIR}/${_file} DESTINATION ${STAGE_DIR}/poise)
 endforeach()
+# The shipped bone map presets (bakes onto other armatures).
+file(GLOB _presets ${PACKAGE_DIR}/presets/*.json)
+file(COPY ${_presets} DESTINATION ${STAGE_DIR}/poise/presets)
 # The captured gait reference the panel's quality report compares with.
 file(COPY ${MODULE_FILE} ${BUILD_RECORD} ${REFERENCE_FILE} DESTINATION ${STAGE_DIR}/poise)
 file(COPY ${MODEL_FILE} DESTINATION ${STAGE_DIR}/poise/models)

@@ -26,7 +26,7 @@ endif()
 # Registered even before the venvs exist: a missing one fails, saying why.
 set(POISE_BPY_SERIES 4.2 4.5 5.0 CACHE STRING "bpy versions the blend tests run in")
 set(_bpy_tests register operator_errors bake_scene import_extract facing bake_cancel
-    save_reopen out_of_reach target_bake target_errors)
+    save_reopen out_of_reach target_bake target_errors target_presets)
 foreach(_series IN LISTS POISE_BPY_SERIES)
   set(_venv ${CMAKE_BINARY_DIR}/bpy-${_series})
   set(_home ${CMAKE_CURRENT_BINARY_DIR}/bpy_home/${_series})
@@ -96,6 +96,7 @@ poise_blend_test(blend_out_of_reach test_out_of_reach.py)
 # Bakes onto the animator's own armatures (issue 20).
 poise_blend_test(blend_target_bake test_target_bake.py)
 poise_blend_test(blend_target_errors test_target_errors.py)
+poise_blend_test(blend_target_presets test_target_presets.py)
 # Also keeps the saved file: the bpy versions open a bake made in 3.4.
 set(_blend34 ${CMAKE_CURRENT_BINARY_DIR}/baked_3.4.blend)
 poise_blend_test(blend_save_reopen test_save_reopen.py --keep ${_blend34})
