@@ -92,8 +92,11 @@ def main():
                   "%.1f mm" % (1000 * abs(com - shifted).max()))
 
     # Defined once: the operator has exactly the scene's bake settings, and
-    # takes every one it is not given from the scene.
-    op_props = {p.identifier for p in bpy.ops.poise.bake.get_rna_type().properties} - {"rna_type"}
+    # takes every one it is not given from the scene; besides them only
+    # `target` (the armature to bake onto as well, which the panel keeps in
+    # its Target field, not among these settings).
+    op_props = {p.identifier for p in bpy.ops.poise.bake.get_rna_type().properties}
+    op_props -= {"rna_type", "target"}
     support.check(op_props == set(properties.BAKE_SETTINGS),
                   "operator properties %s, scene settings %s"
                   % (sorted(op_props), sorted(properties.BAKE_SETTINGS)))
