@@ -26,7 +26,7 @@ endif()
 # Registered even before the venvs exist: a missing one fails, saying why.
 set(POISE_BPY_SERIES 4.2 4.5 5.0 CACHE STRING "bpy versions the blend tests run in")
 set(_bpy_tests register operator_errors bake_scene import_extract facing bake_cancel
-    save_reopen out_of_reach)
+    save_reopen out_of_reach capture_to_rig continue_bake bake_report)
 foreach(_series IN LISTS POISE_BPY_SERIES)
   set(_venv ${CMAKE_BINARY_DIR}/bpy-${_series})
   set(_home ${CMAKE_CURRENT_BINARY_DIR}/bpy_home/${_series})
@@ -93,6 +93,9 @@ poise_blend_test(blend_import_extract test_import_extract.py)
 poise_blend_test(blend_facing test_facing.py)
 poise_blend_test(blend_bake_cancel test_bake_cancel.py)
 poise_blend_test(blend_out_of_reach test_out_of_reach.py)
+poise_blend_test(blend_capture_to_rig test_capture_to_rig.py)
+poise_blend_test(blend_continue_bake test_continue_bake.py)
+poise_blend_test(blend_bake_report test_bake_report.py)
 # Also keeps the saved file: the bpy versions open a bake made in 3.4.
 set(_blend34 ${CMAKE_CURRENT_BINARY_DIR}/baked_3.4.blend)
 poise_blend_test(blend_save_reopen test_save_reopen.py --keep ${_blend34})
@@ -136,6 +139,23 @@ if(POISE_XVFB_RUN)
             ${POISE_BLENDER} --factory-startup --enable-event-simulate
             --python ${CMAKE_CURRENT_SOURCE_DIR}/window_bake_esc.py -- ${_args})
   set_tests_properties(blend_window_bake_esc PROPERTIES LABELS blend TIMEOUT 300
+                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  # After a Bake from the panel the sidebar redraws by itself (the button is
+  # live again without the mouse moving).
+  add_test(NAME blend_window_panel
+    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+            ${POISE_BLENDER} --factory-startup --enable-event-simulate
+            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_panel.py -- ${_args})
+  set_tests_properties(blend_window_panel PROPERTIES LABELS blend TIMEOUT 300
+                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  # The Bake button (modal) against exec in a window, 10,000 frames: within
+  # 1.5 x (medians of 3 runs each).
+  add_test(NAME blend_window_bench
+    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1024x700x24"
+            ${POISE_BLENDER} --factory-startup
+            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_bench_bake.py -- ${_args}
+            --frames 10000 --runs 3)
+  set_tests_properties(blend_window_bench PROPERTIES LABELS blend TIMEOUT 900 RUN_SERIAL TRUE
                        SKIP_REGULAR_EXPRESSION "SKIP: ")
 else()
   message(STATUS "xvfb-run not found: the windowed Esc test is not registered (apt install xvfb)")

@@ -9,7 +9,6 @@ the operator's own timing of generation and writing; the wall time adds
 Blender's undo push).
 """
 
-import math
 import os
 import resource
 import sys
@@ -25,31 +24,6 @@ sys.path.insert(0, os.path.join(support.REPO, "scripts"))
 import demo_scene  # noqa: E402
 
 
-# The path `poise bench` generates: walks at 0.8-1.6 m/s, turns, stops and
-# crouches, a key every 4 s (what an animator keys, at the speeds the model
-# walks; the demo path runs for most of a long bake).
-SPEEDS = (1.2, 1.6, 0.0, 0.8, 1.3, 0.0)
-
-
-def key_wander(empty, first_frame, frames):
-    start = np.array(empty.location)
-    at, heading, keys = start.copy(), 0.0, [(0.0, start.copy())]
-    i = 0
-    while keys[-1][0] < frames / 30.0 + 4.0:
-        heading += 0.7 * ((i % 3) - 1)
-        at = at + np.array([math.sin(heading), -math.cos(heading), 0.0]) * SPEEDS[i % 6] * 4.0
-        at[2] = start[2] - (0.15 if i % 5 == 3 else 0.0)
-        keys.append((keys[-1][0] + 4.0, at.copy()))
-        i += 1
-    from poise import action_io
-    bag = action_io.channelbag(empty.animation_data.action, empty)
-    action_io.remove_fcurves(bag, {fc.data_path for fc in action_io.fcurves(empty)})
-    for axis in range(3):
-        action_io.write_fcurve(bag, "location", axis, [first_frame + t * 30.0 for t, _ in keys],
-                               [p[axis] for _, p in keys], "Object Transforms",
-                               interpolation='BEZIER')
-
-
 def main():
     def frames_option(parser):
         parser.add_argument("--frames", type=int, default=3000)
@@ -61,7 +35,7 @@ def main():
     context = bpy.context
     armature, empty = demo_scene.build(context, fps=30, duration=(frames - 1) / 30.0,
                                        model_path=args.model)
-    key_wander(empty, context.scene.frame_start, frames)
+    demo_scene.key_wander(empty, context.scene.frame_start, frames)
     scene = context.scene
     support.check(scene.frame_end - scene.frame_start + 1 == frames, "scene has %d frames"
                   % (scene.frame_end - scene.frame_start + 1))

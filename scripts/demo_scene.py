@@ -129,3 +129,31 @@ def build_suite_path(context, name, fps=30, model_path=""):
             empty.keyframe_insert("rotation_euler", index=2, frame=frame)
     scene.frame_end = scene.frame_start + int(math.ceil(path["keys"][-1][0] * fps - 1e-6))
     return armature, empty
+
+
+# The path `poise bench` generates: walks at 0.8-1.6 m/s, turns, stops and
+# crouches, a key every 4 s (what an animator keys, at the speeds the model
+# walks; the demo path runs for most of a long bake).
+WANDER_SPEEDS = (1.2, 1.6, 0.0, 0.8, 1.3, 0.0)
+
+
+def key_wander(empty, first_frame, frames):
+    """Keys the empty along a wander of `frames` frames at 30 fps (the bake
+    benchmarks' path), replacing its location keys."""
+    start = np.array(empty.location)
+    at, heading, keys = start.copy(), 0.0, [(0.0, start.copy())]
+    i = 0
+    while keys[-1][0] < frames / 30.0 + 4.0:
+        heading += 0.7 * ((i % 3) - 1)
+        step = np.array([math.sin(heading), -math.cos(heading), 0.0]) * WANDER_SPEEDS[i % 6]
+        at = at + 4.0 * step
+        at[2] = start[2] - (0.15 if i % 5 == 3 else 0.0)
+        keys.append((keys[-1][0] + 4.0, at.copy()))
+        i += 1
+    action_io = _action_io()
+    bag = action_io.channelbag(empty.animation_data.action, empty)
+    action_io.remove_fcurves(bag, {fc.data_path for fc in action_io.fcurves(empty)})
+    for axis in range(3):
+        action_io.write_fcurve(bag, "location", axis, [first_frame + t * 30.0 for t, _ in keys],
+                               [p[axis] for _, p in keys], "Object Transforms",
+                               interpolation='BEZIER')

@@ -1,5 +1,6 @@
 """A screenshot of a bake in progress in a real Blender window: the panel and
-the status bar's "Poise: baking, N of M frames (Esc cancels)"; then Esc.
+the status bar's "Poise: baking, N of M scene frames (Esc cancels)" (written
+once the bake has run 2 s: operators.STATUS_SECONDS); then Esc.
 
     blender -b --factory-startup --python-expr \\
         "import bpy; bpy.ops.wm.save_as_mainfile(filepath='/tmp/empty.blend')"
@@ -36,7 +37,7 @@ def start():
         _, empty = demo_scene.build(bpy.context, fps=30, duration=1500.0)
         bpy.context.view_layer.objects.active = empty
         bpy.ops.poise.bake('INVOKE_DEFAULT')
-    bpy.app.timers.register(shot, first_interval=1.2)
+    bpy.app.timers.register(shot, first_interval=3.0)
 
 
 def shot():

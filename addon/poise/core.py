@@ -221,15 +221,32 @@ class BakeJob:
     def __init__(self, **fields):
         self.__dict__.update(fields)
         self.done, self.result = 0, None
+        self._cancel = False
+
+    def cancel(self):
+        """Stops generate() at its next progress step (from any thread)."""
+        self._cancel = True
+
+    @property
+    def cancelling(self):
+        return self._cancel
+
+    def scene_frames_done(self):
+        """(scene frames generated so far, scene frames of the bake): what
+        the status bar says, in the user's frames, not the 30 fps samples."""
+        if self.done >= self.count30:
+            return self.count, self.count
+        return min(int(math.floor(self.done * self.fps / RIG_FPS + 1e-9)), self.count), self.count
 
     def generate(self, cancelled=None, progress=None):
-        """Runs the generator. cancelled() -> True stops it (BakeCancelled);
-        progress(done, total) is told of progress at 30 fps samples."""
+        """Runs the generator. cancel(), or cancelled() -> True, stops it
+        (BakeCancelled); progress(done, total) is told of progress at 30 fps
+        samples."""
         def callback(done, total):
             self.done = done
             if progress is not None:
                 progress(done, total)
-            return not (cancelled is not None and cancelled())
+            return not (self._cancel or (cancelled is not None and cancelled()))
         try:
             self.result = _native().generate(
                 self.model, self.com30, self.seed_root, self.seed_rot, progress=callback,
@@ -241,6 +258,12 @@ class BakeJob:
         except ValueError as e:
             raise PoiseError("Generation failed: %s" % e) from e
         return self.result
+
+
+def progress_text(job):
+    """The status bar's line while `job` generates, in scene frames."""
+    done, count = job.scene_frames_done()
+    return "Poise: baking, %d of %d scene frames (Esc cancels)" % (done, count)
 
 
 def bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,

@@ -1,6 +1,7 @@
 """Operators: thin wrappers that turn core's PoiseError into reports."""
 
 import threading
+import time
 
 import bpy
 from bpy.props import BoolProperty, EnumProperty, StringProperty
@@ -9,6 +10,19 @@ from bpy_extras.io_utils import ImportHelper
 from . import core
 from .properties import BAKE_SETTINGS, BakeSettings
 from .rig_armature import PoiseError
+
+# How often a modal bake looks at its worker (the most a finished bake waits
+# before it is written) and moves the progress cursor, which costs nothing.
+POLL_SECONDS = 0.05
+# How often it rewrites the status bar's line: each change redraws the
+# window, which on a machine without a GPU (Xvfb, llvmpipe) takes CPU from
+# the worker and, on a loaded machine, holds the main thread for a second
+# or more before it sees the bake is done; rewritten at every poll the Bake
+# button ran 2.5-2.8 times slower than exec, every second 1.3-1.4 times,
+# never 1.1 times (issue 18, blend_tests/window_bench_bake.py).
+STATUS_SECONDS = 2.0
+# The File > Import menu's entry (bl_info's location names it too).
+IMPORT_MENU_TEXT = "Motion Capture via Poise (.bvh)"
 
 
 def _run(operator, function, *args, **kwargs):
@@ -89,7 +103,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         return _run(self, core.bake, context, **self._arguments(context))
 
     # From the UI: generate on a worker thread (the native generator runs
-    # without the GIL), poll it on a timer, Esc sets the cancel flag.
+    # without the GIL), poll it on a timer, Esc cancels it.
     def invoke(self, context, _event):
         if context.window is None:
             return self.execute(context)
@@ -101,38 +115,47 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         except core.PoiseError as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
-        self._cancel, self._error = False, None
+        self._error = None
         self._thread = threading.Thread(target=self._generate, daemon=True)
         wm = context.window_manager
-        wm.progress_begin(0, self._job.count30)
-        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.progress_begin(0, self._job.count)
+        self._timer = wm.event_timer_add(POLL_SECONDS, window=context.window)
         wm.modal_handler_add(self)
+        # The status bar says nothing until the bake has run STATUS_SECONDS:
+        # a short bake then costs the window no redraw before it is written.
+        self._status_at, self._status_shown = time.perf_counter(), False
         self._thread.start()
         POISE_OT_bake.running += 1
         return {'RUNNING_MODAL'}
 
     def _generate(self):
         try:
-            self._job.generate(cancelled=lambda: self._cancel)
+            self._job.generate()
         except core.PoiseError as e:
             self._error = e
 
     def modal(self, context, event):
         if event.type == 'ESC' and event.value == 'PRESS':
-            self._cancel = True
-        if event.type != 'TIMER' and not self._cancel:
+            self._job.cancel()
+        if event.type != 'TIMER' and not self._job.cancelling:
             return {'PASS_THROUGH'}
         wm = context.window_manager
-        wm.progress_update(self._job.done)
-        context.workspace.status_text_set(
-            "Poise: baking, %d of %d frames at 30 fps (Esc cancels)"
-            % (self._job.done, self._job.count30))
+        done, _ = self._job.scene_frames_done()
+        wm.progress_update(done)
         if self._thread.is_alive():
+            now = time.perf_counter()
+            if now - self._status_at >= STATUS_SECONDS:
+                context.workspace.status_text_set(core.progress_text(self._job))
+                self._status_at, self._status_shown = now, True
             return {'RUNNING_MODAL'}
         wm.event_timer_remove(self._timer)
         wm.progress_end()
-        context.workspace.status_text_set(None)
+        if self._status_shown:
+            context.workspace.status_text_set(None)
         POISE_OT_bake.running -= 1
+        # The Bake button's poll changes now: redraw without waiting for the
+        # mouse to move over the panel.
+        _redraw_sidebars(context)
         if self._error is not None:
             self.report({'WARNING'} if isinstance(self._error, core.BakeCancelled)
                         else {'ERROR'}, str(self._error))
@@ -150,6 +173,17 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
                         "nothing was written")
             return {'CANCELLED'}
         return {'FINISHED'}
+
+
+def _redraw_sidebars(context):
+    """Tags the 3D viewports' sidebars of every window for a redraw, so that
+    the panel's buttons poll again (nothing else: each redraw costs CPU)."""
+    for window in context.window_manager.windows:
+        for area in window.screen.areas:
+            if area.type == 'VIEW_3D':
+                for region in area.regions:
+                    if region.type == 'UI':
+                        region.tag_redraw()
 
 
 class POISE_OT_extract_com(bpy.types.Operator):
@@ -174,9 +208,15 @@ class POISE_OT_extract_com(bpy.types.Operator):
         "also add a Poise rig that follows the extracted COM: baking it puts the motion on the "
         "body the model animates")
 
+    conform_to_model: BoolProperty(
+        name="Conform to the model's body", default=True,
+        description="With a rig of the model's body: key the COM that body makes of this "
+        "motion (the root path scaled by the ratio of the leg lengths, as poise com "
+        "--model-body), not the capture's own, which a taller or shorter body cannot walk")
+
     def execute(self, context):
         return _run(self, core.extract_com, context, add_model_rig=self.add_model_rig,
-                    model_path=context.scene.poise.model_path)
+                    conform=self.conform_to_model, model_path=context.scene.poise.model_path)
 
 
 class POISE_OT_import_bvh(bpy.types.Operator, ImportHelper):
@@ -225,7 +265,7 @@ class POISE_OT_retry_native(bpy.types.Operator):
 
 
 def _menu_import(self, _context):
-    self.layout.operator(POISE_OT_import_bvh.bl_idname, text="Motion Capture via Poise (.bvh)")
+    self.layout.operator(POISE_OT_import_bvh.bl_idname, text=IMPORT_MENU_TEXT)
 
 
 _CLASSES = (POISE_OT_add_com_rig, POISE_OT_bake, POISE_OT_extract_com, POISE_OT_import_bvh,

@@ -1,0 +1,151 @@
+"""What the panel and the operator's report say (issue 18, items 5 and 7).
+
+- The share of moving frames with both feet off the floor is always said;
+  a walk where it is large is a warning (report and panel), a run's flight
+  is not; a skating figure over almost no contact is replaced by "No contact
+  while moving". Checked on the gait dicts the bake hands over, then on a
+  real bake of a walk keyed 20 cm above the standing COM, where the feet
+  cannot stay down (measured: both up in 98% of the moving frames; at 15 cm
+  33%, at 12 cm 3%, the feet on their toes).
+- "Lowest foot -0.0 cm" never: a rounded zero has no sign.
+- The status bar counts scene frames (a 24 fps, 240-frame bake says "of 240
+  scene frames", not the 300 samples the generator makes at 30 fps).
+- The panel says what an empty Model field means, and bl_info's location
+  names the import menu's entry as it is.
+"""
+
+import os
+import sys
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+import poise_test_support as support  # noqa: E402
+
+
+def gait(**fields):
+    out = {"skating_cm_s": 17.0, "contact_onsets": 6, "steps_per_m": 2.4,
+           "swing_clearance_cm": 9.0, "lowest_foot_cm": 0.3, "foot_motion_cm_s": 1.0,
+           "moving_frames": 100, "both_feet_up_moving_fraction": 0.0,
+           "moving_speed_m_s": 1.2}
+    out.update(fields)
+    return out
+
+
+def check_report_lines():
+    from poise import quality
+    reference = {"skating_cm_s": {"walk": 16.0}}
+    walk = quality.gait_report(gait(both_feet_up_moving_fraction=0.02), reference)
+    support.check("Skate 17 cm/s (mocap 16)" in walk and "Both feet up: 2% moving" in walk,
+                  "a walk's report: %s" % walk)
+    support.check(not quality.gait_warnings(gait(both_feet_up_moving_fraction=0.02)),
+                  "a walk with a foot down warns")
+    floating = gait(both_feet_up_moving_fraction=0.9)
+    lines = quality.gait_report(floating, reference)
+    support.check("No contact while moving" in lines and not any("Skate 1" in t for t in lines)
+                  and "Both feet up: 90% moving" in lines,
+                  "a floating walk's report: %s" % lines)
+    warnings = quality.gait_warnings(floating)
+    support.check(len(warnings) == 1 and "90%" in warnings[0] and "lower" in warnings[0],
+                  "a floating walk's warning: %s" % warnings)
+    support.check(quality.floating_label(floating) == "Floats: feet up 90%",
+                  "panel warning %r" % quality.floating_label(floating))
+    # A walk off the floor a tenth of the time is floating too.
+    support.check(quality.gait_warnings(gait(both_feet_up_moving_fraction=0.1)),
+                  "10% of a walk with both feet up does not warn")
+    run = gait(both_feet_up_moving_fraction=0.4, moving_speed_m_s=3.0)
+    support.check(not quality.gait_warnings(run) and quality.floating_label(run) is None,
+                  "a run's flight is reported as floating")
+    support.check("Both feet up: 40% moving" in quality.gait_report(run, reference),
+                  "a run's report: %s" % quality.gait_report(run, reference))
+    for value in (-0.04, -0.0, 0.04):
+        line = quality.gait_report(gait(lowest_foot_cm=value), reference)[-1]
+        support.check(line == "Lowest foot 0.0 cm", "%r for %g cm" % (line, value))
+    line = quality.gait_report(gait(lowest_foot_cm=-0.06), reference)[-1]
+    support.check(line == "Lowest foot -0.1 cm", "%r for -0.06 cm" % line)
+    from poise import panels
+    for line in lines + walk + [quality.floating_label(floating)]:
+        support.check(len(line) <= panels.LABEL_CHARS, "%r does not fit the sidebar" % line)
+
+
+def check_floating_bake(args):
+    """A walk keyed 20 cm above where the body stands floats; the bake says so."""
+    from poise import core
+    context = bpy.context
+    empty = support.new_rig_scene(args, 30)
+    start = np.array(empty.location)
+    anim = empty.animation_data_create()
+    anim.action = bpy.data.actions.new("HighWalk")
+    for t in np.arange(0.0, 6.01, 0.5):
+        empty.location = (start[0], start[1] - 1.2 * max(0.0, t - 1.0), start[2] + 0.20)
+        empty.keyframe_insert("location", frame=1 + t * 30)
+    context.scene.frame_end = 181
+    reports = []
+    core.bake(context, empty.poise.armature, model_path=args.model,
+              report=lambda level, message: reports.append((level, message)))
+    stats = empty.poise.armature.poise
+    warned = [m for level, m in reports if level == 'WARNING' and "both feet" in m]
+    print("a walk keyed 20 cm high: %s; %s"
+          % (stats.quality_lines.replace("\n", "; "), stats.quality_warning))
+    support.check(warned and stats.quality_warning.startswith("Floats"),
+                  "a walk keyed 20 cm high bakes without a floating warning: %s" % reports)
+    lines = stats.quality_lines.splitlines()
+    support.check(lines[0] == "No contact while moving" and
+                  lines[1].startswith("Both feet up: 9"),
+                  "a floating walk's panel lines: %s" % lines)
+
+
+def check_status_text(args):
+    from poise import core
+    context = bpy.context
+    empty = support.new_rig_scene(args, 24)
+    start = np.array(empty.location)
+    anim = empty.animation_data_create()
+    anim.action = bpy.data.actions.new("Walk")
+    for t in (0.0, 10.0):
+        empty.location = (start[0], start[1] - 1.0 * t, start[2])
+        empty.keyframe_insert("location", frame=1 + t * 24)
+    context.scene.frame_end = 240
+    job = core.prepare_bake(context, empty.poise.armature, model_path=args.model)
+    support.check(job.count == 240 and job.count30 == 300, "%d scene frames, %d samples"
+                  % (job.count, job.count30))
+    job.done = 101  # 101 of the 300 samples at 30 fps: 80 scene frames at 24
+    text = core.progress_text(job)
+    support.check("80 of 240 scene frames" in text and "30 fps" not in text,
+                  "status bar: %r" % text)
+    job.done = 300
+    support.check("240 of 240" in core.progress_text(job), core.progress_text(job))
+
+
+def check_panel_texts():
+    import poise
+    from poise import operators
+    location = poise.bl_info["location"]
+    support.check("File > Import > " + operators.IMPORT_MENU_TEXT in location,
+                  "bl_info's location %r does not name the menu entry %r"
+                  % (location, operators.IMPORT_MENU_TEXT))
+    settings = bpy.context.scene.poise
+    settings.model_path = ""
+    texts = [t for _, t, _ in support.draw_panel(bpy.context)]
+    support.check("Empty: the shipped model" in texts, "no hint for the empty Model field: %s"
+                  % texts)
+    settings.model_path = "/some/model.pmdl"
+    texts = [t for _, t, _ in support.draw_panel(bpy.context)]
+    support.check("Empty: the shipped model" not in texts, "the hint shows with a model set")
+    settings.model_path = ""
+
+
+def main():
+    args = support.parse_args()
+    support.enable_addon(args)
+    support.require_native(args)
+    check_report_lines()
+    check_panel_texts()
+    support.require_model(args)
+    check_status_text(args)
+    check_floating_bake(args)
+    print("OK: the bake's report says what it measured")
+
+
+main()

@@ -1,0 +1,216 @@
+"""In a real Blender window (run under xvfb-run with --enable-event-simulate):
+after a Bake from the panel ends, cancelled with Esc or finished, the
+sidebar redraws by itself, so the Bake button is live again and the report
+shows without the mouse moving (issue 18). The bake that finishes is a keyed
+run (native/paths/suite.json run_3.5) with the bake's own frame range shown,
+so the panel holds everything it can.
+
+    xvfb-run -a -s "-screen 0 1280x1024x24" blender --factory-startup \\
+        --enable-event-simulate --python blend_tests/window_panel.py -- \\
+        --model PATH --addon-dir addon [--screenshot docs/panel/after.png]
+
+--screenshot saves the sidebar as a PNG once the bake is written (also when
+a check fails: the "before" picture is taken with the add-on before the fix,
+which fails the check). Exits 0 when every check holds, 1 when not
+(os._exit: Blender's own exit code does not see failures inside timers)."""
+
+import os
+import sys
+import time
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+import poise_test_support as support  # noqa: E402
+
+sys.path.insert(0, os.path.join(support.REPO, "scripts"))
+import demo_scene  # noqa: E402
+
+STATE = {"draws": [], "failures": []}
+# How long the sidebar has to redraw after the bake is written, with no
+# event at all (a window redraws within a frame of being tagged).
+REDRAW_SECONDS = 1.0
+# Where the Poise tab's middle is below the sidebar's top, pixels (Blender
+# 3.4's factory UI scale).
+TAB_FROM_TOP = 155
+
+
+def fail(message):
+    print("FAIL: %s" % message, flush=True)
+    os._exit(1)
+
+
+def view3d():
+    win = bpy.context.window_manager.windows[0]
+    area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
+    sidebar = next(r for r in area.regions if r.type == 'UI')
+    return win, area, sidebar
+
+
+def count_draw():
+    STATE["draws"].append(time.perf_counter())
+
+
+def setup():
+    win, area, _ = view3d()
+    # The splash screen of a factory startup closes on Esc.
+    win.event_simulate(type='ESC', value='PRESS')
+    win.event_simulate(type='ESC', value='RELEASE')
+    area.spaces.active.show_region_ui = True
+    STATE["handler"] = bpy.types.SpaceView3D.draw_handler_add(count_draw, (), 'UI',
+                                                              'POST_PIXEL')
+    bpy.app.timers.register(show_poise_tab, first_interval=0.5)
+
+
+def build_scene(long_bake):
+    """A long wander to cancel, or the keyed run to bake and picture."""
+    win, area, _ = view3d()
+    with bpy.context.temp_override(window=win, area=area):
+        if long_bake:
+            armature, empty = demo_scene.build(bpy.context, fps=30, duration=200.0,
+                                               model_path=STATE["model"])
+            demo_scene.key_wander(empty, 1, 6001)
+        else:
+            armature, empty = demo_scene.build_suite_path(bpy.context, "run_3.5",
+                                                          model_path=STATE["model"])
+        bpy.context.view_layer.objects.active = empty
+    scene = bpy.context.scene
+    settings = scene.poise
+    from poise import core
+    if os.path.abspath(STATE["model"]) != os.path.abspath(core.default_model_path()):
+        settings.model_path = STATE["model"]
+    settings.use_scene_range = False
+    settings.frame_start, settings.frame_end = scene.frame_start, scene.frame_end
+    STATE["armature"] = armature
+
+
+def show_poise_tab():
+    win, _, sidebar = view3d()
+    if hasattr(sidebar, "active_panel_category"):  # Blender 4.1+
+        sidebar.active_panel_category = 'Poise'
+    else:
+        # Blender 3.4 cannot choose the tab from Python: click it. The tabs
+        # run down the sidebar's right edge, Item, Tool, View, then Poise.
+        x = sidebar.x + sidebar.width - 8
+        y = sidebar.y + sidebar.height - TAB_FROM_TOP
+        win.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+        win.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+        win.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+        # Away from the panel, so that nothing under the mouse is highlighted.
+        win.event_simulate(type='MOUSEMOVE', value='NOTHING', x=sidebar.x - 200, y=y)
+    sidebar.tag_redraw()
+    bpy.app.timers.register(start_bake, first_interval=0.5)
+
+
+def invoke_bake():
+    win, area, _ = view3d()
+    with bpy.context.temp_override(window=win, area=area):
+        result = bpy.ops.poise.bake('INVOKE_DEFAULT')
+    if result != {'RUNNING_MODAL'}:
+        fail("Bake from the UI returned %r, not RUNNING_MODAL" % result)
+    STATE["t0"] = time.perf_counter()
+
+
+def start_bake():
+    # First a bake cancelled with Esc: nothing is written, and the sidebar
+    # must still redraw, the button live again.
+    build_scene(long_bake=True)
+    invoke_bake()
+    # At once: the event loop hands it to the bake before the worker is far
+    # (pressed later, on a loaded machine the window can be busy drawing
+    # until the generator is past its last chance to stop).
+    win, _, _ = view3d()
+    win.event_simulate(type='ESC', value='PRESS')
+    win.event_simulate(type='ESC', value='RELEASE')
+    bpy.app.timers.register(wait_for_cancel, first_interval=0.02)
+
+
+def wait_for_cancel():
+    from poise import operators
+    if operators.POISE_OT_bake.running:
+        if time.perf_counter() - STATE["t0"] > 120:
+            fail("the cancelled bake did not stop in 120 s")
+        return 0.02
+    if STATE["armature"].poise.has_bake:
+        fail("Esc did not cancel the bake (6001 frames)")
+    STATE["written"] = time.perf_counter()
+    bpy.app.timers.register(lambda: check_redrawn("a cancelled bake", run_like_bake),
+                            first_interval=REDRAW_SECONDS)
+    return None
+
+
+def run_like_bake():
+    build_scene(long_bake=False)
+    invoke_bake()
+    bpy.app.timers.register(wait_for_bake, first_interval=0.02)
+
+
+def wait_for_bake():
+    if not STATE["armature"].poise.has_bake:
+        if time.perf_counter() - STATE["t0"] > 120:
+            fail("the bake did not finish in 120 s")
+        return 0.02
+    STATE["written"] = time.perf_counter()
+    bpy.app.timers.register(lambda: check_redrawn("a bake", finish), first_interval=REDRAW_SECONDS)
+    return None
+
+
+def check_redrawn(what, then):
+    after = [t for t in STATE["draws"] if t > STATE["written"]]
+    if not after:
+        STATE["failures"].append(
+            "the sidebar did not redraw in the %.1f s after %s ended: the Bake button shows "
+            "greyed (and the report stale) until the mouse moves" % (REDRAW_SECONDS, what))
+    else:
+        print("the sidebar redrew %.3f s after %s ended" % (after[0] - STATE["written"], what))
+    then()
+    return None
+
+
+def finish():
+    if STATE["screenshot"]:
+        save_sidebar(STATE["screenshot"])
+    bpy.types.SpaceView3D.draw_handler_remove(STATE["handler"], 'UI')
+    for message in STATE["failures"]:
+        print("FAIL: %s" % message, flush=True)
+    if STATE["failures"]:
+        os._exit(1)
+    print("OK: after a modal bake, finished or cancelled, the sidebar redraws by itself",
+          flush=True)
+    os._exit(0)
+
+
+def save_sidebar(path):
+    """Saves the sidebar region of the 3D viewport as a PNG at `path`."""
+    win, area, sidebar = view3d()
+    whole = path + ".window.png"
+    with bpy.context.temp_override(window=win, area=area):
+        bpy.ops.screen.screenshot(filepath=whole)
+    image = bpy.data.images.load(whole)
+    width, height = image.size
+    pixels = np.array(image.pixels[:], dtype=np.float32).reshape(height, width, 4)
+    # Window coordinates, y up, as the image's rows.
+    crop = pixels[sidebar.y:sidebar.y + sidebar.height, sidebar.x:sidebar.x + sidebar.width]
+    out = bpy.data.images.new("poise_sidebar", crop.shape[1], crop.shape[0], alpha=True)
+    out.pixels = crop.ravel()
+    out.filepath_raw = path
+    out.file_format = 'PNG'
+    out.save()
+    os.remove(whole)
+    print("saved the sidebar (%d x %d) to %s" % (crop.shape[1], crop.shape[0], path))
+
+
+def main():
+    def options(parser):
+        parser.add_argument("--screenshot", default="")
+    args = support.parse_args(options)
+    support.enable_addon(args)
+    support.require_native(args)
+    support.require_model(args)
+    STATE["model"], STATE["screenshot"] = args.model, args.screenshot
+    bpy.app.timers.register(setup, first_interval=1.0)
+    bpy.app.timers.register(lambda: fail("timed out after 180 s"), first_interval=180.0)
+
+
+main()
