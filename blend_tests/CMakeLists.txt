@@ -159,15 +159,10 @@ if(POISE_XVFB_RUN)
             --python ${CMAKE_CURRENT_SOURCE_DIR}/window_panel.py -- ${_args})
   set_tests_properties(blend_window_panel PROPERTIES LABELS blend TIMEOUT 300
                        SKIP_REGULAR_EXPRESSION "SKIP: ")
-  # The Bake button (modal) against exec in a window, 10,000 frames: within
-  # 1.5 x (medians of 3 runs each).
-  add_test(NAME blend_window_bench
-    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1024x700x24"
-            ${POISE_BLENDER} --factory-startup
-            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_bench_bake.py -- ${_args}
-            --frames 10000 --runs 3)
-  set_tests_properties(blend_window_bench PROPERTIES LABELS blend TIMEOUT 900 RUN_SERIAL TRUE
-                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  # The Bake button (modal) against exec in a window is a benchmark, not a
+  # test (timings on shared machines): run it by hand,
+  #   xvfb-run -a blender --factory-startup --python blend_tests/window_bench_bake.py -- \
+  #       --model models/poise_default.pmdl --addon-dir addon --frames 10000 --runs 3
 else()
   message(STATUS "xvfb-run not found: the windowed Esc test is not registered (apt install xvfb)")
 endif()
