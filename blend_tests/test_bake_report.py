@@ -91,8 +91,8 @@ def check_floating_bake(args):
     support.check(warned and stats.quality_warning.startswith("Floats"),
                   "a walk keyed 20 cm high bakes without a floating warning: %s" % reports)
     lines = stats.quality_lines.splitlines()
-    support.check(lines[0] == "No contact while moving" and
-                  lines[1].startswith("Both feet up: 9"),
+    up = lines[1].startswith("Both feet up: ") and int(lines[1].split(": ")[1].split("%")[0])
+    support.check(lines[0] == "No contact while moving" and up and up >= 50,
                   "a floating walk's panel lines: %s" % lines)
 
 

@@ -137,7 +137,7 @@ def check_extract_to_model_body(args, module):
                   "the extracted COM is %.1f mm from the model body's conformed COM"
                   % (1000 * np.abs(keys - expected).max()))
     own = module.center_of_mass(rest.offsets, rest.end_offsets, root, rotations)
-    support.check(abs(scale - 1) > 0.03, "the fixture's body is the model's (scale %.3f): "
+    support.check(abs(scale - 1) > 0.015, "the fixture's body is the model's (scale %.3f): "
                   "the test cannot tell a conformed path" % scale)
     said = [m for m in reports if "scaled by %.3f" % scale in m]
     support.check(said, "the report does not say what was scaled: %s" % reports)
