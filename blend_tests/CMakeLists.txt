@@ -26,7 +26,8 @@ endif()
 # Registered even before the venvs exist: a missing one fails, saying why.
 set(POISE_BPY_SERIES 4.2 4.5 5.0 CACHE STRING "bpy versions the blend tests run in")
 set(_bpy_tests register operator_errors bake_scene import_extract facing bake_cancel
-    save_reopen out_of_reach capture_to_rig continue_bake bake_report)
+    save_reopen out_of_reach target_bake target_errors target_presets
+    capture_to_rig continue_bake bake_report)
 foreach(_series IN LISTS POISE_BPY_SERIES)
   set(_venv ${CMAKE_BINARY_DIR}/bpy-${_series})
   set(_home ${CMAKE_CURRENT_BINARY_DIR}/bpy_home/${_series})
@@ -93,6 +94,10 @@ poise_blend_test(blend_import_extract test_import_extract.py)
 poise_blend_test(blend_facing test_facing.py)
 poise_blend_test(blend_bake_cancel test_bake_cancel.py)
 poise_blend_test(blend_out_of_reach test_out_of_reach.py)
+# Bakes onto the animator's own armatures (issue 20).
+poise_blend_test(blend_target_bake test_target_bake.py)
+poise_blend_test(blend_target_errors test_target_errors.py)
+poise_blend_test(blend_target_presets test_target_presets.py)
 poise_blend_test(blend_capture_to_rig test_capture_to_rig.py)
 poise_blend_test(blend_continue_bake test_continue_bake.py)
 poise_blend_test(blend_bake_report test_bake_report.py)
@@ -140,6 +145,12 @@ if(POISE_XVFB_RUN)
             --python ${CMAKE_CURRENT_SOURCE_DIR}/window_bake_esc.py -- ${_args})
   set_tests_properties(blend_window_bake_esc PROPERTIES LABELS blend TIMEOUT 300
                        SKIP_REGULAR_EXPRESSION "SKIP: ")
+  add_test(NAME blend_window_target_undo
+    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1024x700x24"
+            ${POISE_BLENDER} --factory-startup --enable-event-simulate
+            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_target_undo.py -- ${_args})
+  set_tests_properties(blend_window_target_undo PROPERTIES LABELS blend TIMEOUT 300
+                       SKIP_REGULAR_EXPRESSION "SKIP: ")
   # After a Bake from the panel the sidebar redraws by itself (the button is
   # live again without the mouse moving).
   add_test(NAME blend_window_panel
@@ -148,15 +159,10 @@ if(POISE_XVFB_RUN)
             --python ${CMAKE_CURRENT_SOURCE_DIR}/window_panel.py -- ${_args})
   set_tests_properties(blend_window_panel PROPERTIES LABELS blend TIMEOUT 300
                        SKIP_REGULAR_EXPRESSION "SKIP: ")
-  # The Bake button (modal) against exec in a window, 10,000 frames: within
-  # 1.5 x (medians of 3 runs each).
-  add_test(NAME blend_window_bench
-    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1024x700x24"
-            ${POISE_BLENDER} --factory-startup
-            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_bench_bake.py -- ${_args}
-            --frames 10000 --runs 3)
-  set_tests_properties(blend_window_bench PROPERTIES LABELS blend TIMEOUT 900 RUN_SERIAL TRUE
-                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  # The Bake button (modal) against exec in a window is a benchmark, not a
+  # test (timings on shared machines): run it by hand,
+  #   xvfb-run -a blender --factory-startup --python blend_tests/window_bench_bake.py -- \
+  #       --model models/poise_default.pmdl --addon-dir addon --frames 10000 --runs 3
 else()
   message(STATUS "xvfb-run not found: the windowed Esc test is not registered (apt install xvfb)")
 endif()

@@ -359,18 +359,14 @@ def _followed_path(scene, job, frames):
                                               (frames - job.start) / job.fps)
 
 
-def finish_bake(context, job, report=print_report):
-    """Writes a generated BakeJob into the scene: the new action, its contact
-    F-curves and the figures on armature.poise. Returns a dict of what happened."""
-    if job.result is None:
-        raise PoiseError("The bake has not been generated")
+def scene_poses(context, job):
+    """(frames, root (N, 3), rotations (N, 15, 4), contacts (N, 2)) of a
+    generated BakeJob at the scene's frames, in the rig's armature space: what
+    the bake writes on the rig (and what a bake onto a target follows)."""
     module = _native()
     scene = context.scene
-    armature, empty, rest, model, result = (job.armature, job.empty, job.rest, job.model,
-                                            job.result)
-    t0, fps, start, end, count, count30, matrix, headings = (
-        job.t0, job.fps, job.start, job.end, job.count, job.count30, job.matrix, job.headings)
-    frames = np.arange(start, end + 1, dtype=float)
+    result, start, fps, count, count30 = job.result, job.start, job.fps, job.count, job.count30
+    frames = np.arange(start, job.end + 1, dtype=float)
     at_30 = count30 == count and abs(fps - RIG_FPS) < 1e-9  # scene frames are the 30 fps samples
     if at_30:
         root, rotations = result["root"], result["rotations"]
@@ -382,22 +378,39 @@ def finish_bake(context, job, report=print_report):
         # floor: hold the COM on the empty's path at the scene's own frames
         # (the constraint lifts such a foot back; the generator's floor is
         # the armature's z = 0).
-        scene_com = _to_local(matrix, _followed_path(scene, job, frames))
-        root, rotations = module.apply_com_constraint(model.rest_offsets, model.end_offsets,
-                                                      root, rotations, scene_com)
+        scene_com = _to_local(job.matrix, _followed_path(scene, job, frames))
+        root, rotations = module.apply_com_constraint(job.model.rest_offsets,
+                                                      job.model.end_offsets, root, rotations,
+                                                      scene_com)
     if job.earlier is not None and len(job.earlier):
         # The pose eases in from the current action's too; the COM kept.
         eased = continued_bake.blend_length(job.earlier, fps) + 1
-        rotations = continued_bake.ease_pose(job.earlier, rest, fps, rotations)
-        target = _to_local(matrix, (job.com_world if at_30 else
-                                    _followed_path(scene, job, frames))[:eased])
+        rotations = continued_bake.ease_pose(job.earlier, job.rest, fps, rotations)
+        target = _to_local(job.matrix, (job.com_world if at_30 else
+                                        _followed_path(scene, job, frames))[:eased])
         root[:eased], rotations[:eased] = module.apply_com_constraint(
-            model.rest_offsets, model.end_offsets, root[:eased], rotations[:eased], target)
-    location, basis = rest.to_pose_bones(root, rotations)
-    # Each foot's contact (the bake's held contacts), at the scene frames
-    # (the nearest 30 fps sample).
+            job.model.rest_offsets, job.model.end_offsets, root[:eased], rotations[:eased],
+            target)
+    # Each foot's contact (the bake's held contacts) at the scene frames: the
+    # nearest 30 fps sample's.
     nearest = np.clip(np.rint((frames - start) * RIG_FPS / fps).astype(int), 0, count30 - 1)
     contacts = np.asarray(result["contacts"])[nearest]
+    return frames, root, rotations, contacts
+
+
+def finish_bake(context, job, report=print_report):
+    """Writes a generated BakeJob into the scene: the new action, its contact
+    F-curves and the figures on armature.poise. Returns a dict of what happened."""
+    if job.result is None:
+        raise PoiseError("The bake has not been generated")
+    module = _native()
+    scene = context.scene
+    armature, empty, rest, result = job.armature, job.empty, job.rest, job.result
+    t0, fps, start, count, count30, matrix, headings = (
+        job.t0, job.fps, job.start, job.count, job.count30, job.matrix, job.headings)
+    at_30 = count30 == count and abs(fps - RIG_FPS) < 1e-9  # scene frames are the 30 fps samples
+    frames, root, rotations, contacts = scene_poses(context, job)
+    location, basis = rest.to_pose_bones(root, rotations)
     # A continued bake holds the current action's earlier frames too.
     all_frames, all_location, all_basis, all_contacts = continued_bake.combine(
         job.earlier, frames, location, basis, contacts)
@@ -477,7 +490,7 @@ def finish_bake(context, job, report=print_report):
         if off > 0.005:
             report('INFO', "The bake eases from where the current action leaves the body into "
                    "the empty's path over frames %d-%d (up to %.0f cm off the path there)"
-                   % (start, min(end, start + eased), 100 * off))
+                   % (start, min(job.end, start + eased), 100 * off))
     for line in report_lines:
         report('INFO', line)
     for warning in warnings:

@@ -5,6 +5,7 @@
 
 #include "poise/center_of_mass.h"
 #include "poise/clip_ops.h"
+#include "poise/contacts.h"
 #include "poise/foot_planting.h"
 #include "poise/footstep_plan.h"
 #include "poise/gait_phase.h"
@@ -12,6 +13,7 @@
 #include "poise/leg_ik.h"
 #include "poise/path_filter.h"
 #include "poise/pose_features.h"
+#include "poise/seam_blend.h"
 
 namespace poise {
 namespace {
@@ -242,6 +244,13 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
     *out_stats = generator.stats();
     out_stats->clamped_com_frames = control.clamped_frames;
   }
+  // Continuing a seed (a bake from the current action): no jump at the seam.
+  if (seed.size() >= 2 && !low_frequency) {
+    BlendFromSeed(seed, &out.poses);
+    for (int f = 0; f < std::min(total, kSeamBlendFrames) && options.com_correction > 0; ++f) {
+      ApplyComConstraint(out.skeleton, control.com[f], options.com_correction, &out.poses[f]);
+    }
+  }
   if (options.smoothing_frames > 0) out = SmoothClip(out, options.smoothing_frames);
   if (low_frequency) {
     const std::vector<Eigen::Vector3d> own = CenterOfMassTrack(out);
@@ -264,7 +273,12 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
       out_stats->planted = plan.planted;
     }
   } else if (options.foot_planting) {
-    PlantFootContacts(&out, contacts);
+    FootPlantingStats planting = PlantFootContacts(&out, contacts);
+    if (out_stats) out_stats->planted = std::move(planting.held);
+  } else if (out_stats) {
+    std::vector<RigGlobalPose> g(out.poses.size());
+    for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(out.skeleton, out.poses[f], &g[f]);
+    out_stats->planted = DetectFootContacts(g);
   }
   return out.poses;
 }

@@ -125,6 +125,22 @@ TEST(ShippedModel, WalksASmoothKeyedPathFromStandingWithPlantedSteps) {
   EXPECT_GE(g.lowest_foot_cm, -1);
 }
 
+TEST(ShippedModel, ContinuesACapturedWalkWithoutAJumpAtTheSeam) {
+  // The panel's Start: Current action. Two captured walks, each's first half
+  // the history, the rest generated: across the seam no joint moves more
+  // than 2.5 times as far in a frame as the median of the frames on either
+  // side (measured 1.4 and 2.1 times; without the seam blend the network's
+  // first pose put a hand 4.5 and 6.3 times as far).
+  const auto method = MakeModelMethod(Model::Load(POISE_SHIPPED_MODEL), "poise");
+  for (const char* name : {"002_04_120f.bvh", "wd2_cross_walk_0d_01_60f.bvh"}) {
+    const std::string path = std::string(POISE_FIXTURES_DIR) + "/mocap/" + name;
+    const ClipScore s = ScoreClip(*method, path, EvalSetting::kSeeded);
+    EXPECT_EQ(s.frames, 30);
+    EXPECT_LE(s.seam_step_cm, 2.5 * s.seam_nearby_step_cm) << name;
+    EXPECT_EQ(s.non_finite_frames, 0);
+  }
+}
+
 TEST(ShippedModel, ReadsTheFilteredComTheFacingAndThePhase) {
   const auto model = Model::Load(POISE_SHIPPED_MODEL);
   const FeatureLayout& layout = model->layout();
@@ -183,8 +199,10 @@ class ShiftedTruth : public Method {
   RigSkeleton skeleton(const RigClip& truth) const override { return truth.skeleton; }
   std::vector<RigPose> Generate(const RigClip& truth, const std::vector<Eigen::Vector3d>& com,
                                 EvalSetting, int* out_non_finite) const override {
-    EXPECT_EQ(com.size(), truth.poses.size());
-    std::vector<RigPose> out = truth.poses;
+    EXPECT_LE(com.size(), truth.poses.size());
+    // The frames asked for: the clip's last com.size() (all but a seeded
+    // setting's history).
+    std::vector<RigPose> out(truth.poses.end() - com.size(), truth.poses.end());
     for (RigPose& p : out) p.root_position += shift_;
     *out_non_finite = 0;
     return out;
@@ -210,6 +228,28 @@ TEST(ScoreClip, ScoresAMethodByHandComputableErrors) {
   const GaitMeasures direct = MeasureGait(truth);
   EXPECT_DOUBLE_EQ(same.gait_truth.skating_cm_s, direct.skating_cm_s);
   EXPECT_EQ(same.gait_truth.contact_onsets, direct.contact_onsets);
+
+  // Seeded: the first half of this 60-frame clip is the history, the rest
+  // is scored (the capture's own rest: no error; its gait measures are those
+  // of the last 30 frames).
+  const ClipScore seeded = ScoreClip(ShiftedTruth({0, 0, 0}), path, EvalSetting::kSeeded);
+  EXPECT_EQ(seeded.setting, "seeded");
+  EXPECT_EQ(seeded.frames, 30);
+  EXPECT_NEAR(seeded.pose.position_cm, 0, 1e-6);
+  EXPECT_NEAR(seeded.com_mean_cm, 0, 1e-6);
+  RigClip rest = truth;
+  rest.poses.erase(rest.poses.begin(), rest.poses.begin() + 30);
+  EXPECT_EQ(seeded.gait_truth.contact_onsets, MeasureGait(rest).contact_onsets);
+  EXPECT_DOUBLE_EQ(seeded.gait_truth.com_travel_m, MeasureGait(rest).com_travel_m);
+  // The seam: the capture's own steps there, against the same with a 10 cm
+  // jump into the first generated frame (within the capture's own step of
+  // 10 cm, by the triangle inequality).
+  EXPECT_GT(seeded.seam_step_cm, 0);
+  const ClipScore jumped = ScoreClip(ShiftedTruth({0.06, 0.08, 0}), path, EvalSetting::kSeeded);
+  EXPECT_GE(jumped.seam_step_cm, 10 - seeded.seam_step_cm);
+  EXPECT_LE(jumped.seam_step_cm, 10 + seeded.seam_step_cm);
+  EXPECT_NEAR(jumped.seam_nearby_step_cm, seeded.seam_nearby_step_cm, 1e-9);
+  EXPECT_TRUE(std::isnan(same.seam_step_cm)) << "only the seeded setting has a seam";
 
   const ClipScore moved = ScoreClip(ShiftedTruth({0.06, 0.08, 0}), path, EvalSetting::kTeacher);
   EXPECT_NEAR(moved.pose.position_cm, 10.0, 1e-6) << "a 6-8-10 cm shift";
