@@ -151,9 +151,14 @@ if(POISE_XVFB_RUN)
             --python ${CMAKE_CURRENT_SOURCE_DIR}/window_target_undo.py -- ${_args})
   set_tests_properties(blend_window_target_undo PROPERTIES LABELS blend TIMEOUT 300
                        SKIP_REGULAR_EXPRESSION "SKIP: ")
-  # window_panel.py (the sidebar redraws by itself after a Bake; the Esc
-  # part) is not registered: on the retrained model its 6,001-frame bake ends
-  # before the simulated Esc arrives (a timing race), so it fails here.
+  # After a Bake from the panel ends, cancelled or finished, the sidebar
+  # redraws by itself (the button live again without the mouse moving).
+  add_test(NAME blend_window_panel
+    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+            ${POISE_BLENDER} --factory-startup --enable-event-simulate
+            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_panel.py -- ${_args})
+  set_tests_properties(blend_window_panel PROPERTIES LABELS blend TIMEOUT 300
+                       SKIP_REGULAR_EXPRESSION "SKIP: ")
   # The Bake button (modal) against exec in a window is a benchmark, not a
   # test (timings on shared machines): run it by hand,
   #   xvfb-run -a blender --factory-startup --python blend_tests/window_bench_bake.py -- \

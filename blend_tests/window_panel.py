@@ -68,9 +68,11 @@ def build_scene(long_bake):
     win, area, _ = view3d()
     with bpy.context.temp_override(window=win, area=area):
         if long_bake:
-            armature, empty = demo_scene.build(bpy.context, fps=30, duration=200.0,
+            # 30,000 frames, as window_bake_esc.py: several seconds of
+            # generation, so that the Esc arrives while it runs (a 6,001-frame
+            # wander could end first on the retrained model).
+            armature, empty = demo_scene.build(bpy.context, fps=30, duration=1000.0,
                                                model_path=STATE["model"])
-            demo_scene.key_wander(empty, 1, 6001)
         else:
             armature, empty = demo_scene.build_suite_path(bpy.context, "run_3.5",
                                                           model_path=STATE["model"])
@@ -133,7 +135,7 @@ def wait_for_cancel():
             fail("the cancelled bake did not stop in 120 s")
         return 0.02
     if STATE["armature"].poise.has_bake:
-        fail("Esc did not cancel the bake (6001 frames)")
+        fail("Esc did not cancel the bake (30,001 frames)")
     STATE["written"] = time.perf_counter()
     bpy.app.timers.register(lambda: check_redrawn("a cancelled bake", run_like_bake),
                             first_interval=REDRAW_SECONDS)
