@@ -9,14 +9,45 @@
 #include "poise/motion_generator.h"
 #include "poise/motion_metrics.h"
 #include "poise/rig_bvh.h"
+#include "poise/target_bvh.h"
+#include "poise/target_retarget.h"
 
 namespace poise::cli {
+namespace {
+
+// The bake on the skeleton of `target_path` (target_bvh.h), written to
+// `output`, with a report line on stderr.
+void WriteOnTarget(const RigClip& clip, const std::vector<std::array<bool, 2>>& planted,
+                   const std::string& target_path, const std::string& map_path,
+                   const std::string& units, const std::string& output) {
+  const TargetBvh target =
+      ReadTargetBvh(target_path, map_path, units.empty() ? std::nullopt : ParseLengthUnit(units));
+  // The contacts the bake held (its footsteps' stances, or foot planting's):
+  // where the target's feet are re-planted. A teacher-forced clip has none.
+  const bool have_contacts = planted.size() == clip.poses.size();
+  const TargetMotion motion =
+      RetargetToTarget(clip, have_contacts ? planted : std::vector<std::array<bool, 2>>{},
+                       target.skeleton, target.map);
+  std::vector<std::string> notes = target.map.notes;
+  WriteBvh(TargetMotionToBvh(target, motion, &notes), output);
+  std::cerr << "on the target " << target_path << ": " << target.skeleton.bone_count()
+            << " joints, bone map "
+            << (map_path.empty() ? "detected (" + target.map.family + ")" : "from " + map_path)
+            << ", units " << target.unit_reason << "; the path scaled by " << motion.scaling.scale
+            << " (the ratio of leg lengths); feet re-planted on " << motion.feet.corrected_frames
+            << " frames (at most " << motion.feet.max_correction_m * 100 << " cm)"
+            << (have_contacts ? "" : ": none, the clip has no contacts") << "\n";
+  for (const std::string& note : notes) std::cerr << "note: " << note << "\n";
+}
+
+}  // namespace
 
 void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
   CLI::App* app =
       root.add_subcommand("generate", "Generate a rig clip (BVH) from a COM path (CSV)");
   struct Args {
     std::string com, output, model, seed, teacher, units = "cm";
+    std::string target, map, target_units;
     bool foot_locking = false;
     bool foot_planting = GeneratorOptions().foot_planting;
     bool footsteps = GeneratorOptions().footsteps;
@@ -37,8 +68,30 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_option("--teacher", a->teacher,
                   "ground-truth BVH fed as history every frame (paper's setting 1)")
       ->check(CLI::ExistingFile);
-  app->add_option("--units", a->units, "length unit of the written file: cm (default) or m")
-      ->check(CLI::IsMember({"cm", "m"}));
+  CLI::Option* units =
+      app->add_option("--units", a->units, "length unit of the written rig file: cm (default) or m")
+          ->check(CLI::IsMember({"cm", "m"}));
+  CLI::Option* target =
+      app->add_option("--target", a->target,
+                      "write the motion on this BVH skeleton instead of the rig: the file's own "
+                      "joints, rest pose, channels and units (its motion is not read); the bone "
+                      "map is detected unless --map is given, the path is scaled by the ratio of "
+                      "leg lengths and the feet are re-planted where the bake plants the rig's")
+          ->check(CLI::ExistingFile)
+          ->excludes(units);
+  app->add_option("--map", a->map,
+                  "with --target: bone map JSON, the add-on's format ({\"joints\": {\"Hips\": "
+                  "\"pelvis\", ...}, \"tails\": {\"Head\": \"head/end\"}}); its presets "
+                  "(addon/poise/presets/*.json) work too")
+      ->check(CLI::ExistingFile)
+      ->needs(target);
+  app->add_option("--target-units", a->target_units,
+                  "with --target: the skeleton's length unit (m, cm, mm, in, cmu); default: "
+                  "guessed from its legs")
+      ->check([](const std::string& text) {
+        return ParseLengthUnit(text) ? std::string() : "expected m, cm, mm, in or cmu";
+      })
+      ->needs(target);
   app->add_flag("--foot-locking", a->foot_locking,
                 "pin planted feet with leg IK (experimental: see docs/results.md)");
   app->add_flag("--foot-planting,!--no-foot-planting", a->foot_planting,
@@ -97,7 +150,11 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
            }
            out.poses = GenerateMotion(model, com, csv.headings, seed, options, {}, &stats);
          }
-         WriteBvh(RigClipToBvh(out, *ParseLengthUnit(a->units)), a->output);
+         if (a->target.empty()) {
+           WriteBvh(RigClipToBvh(out, *ParseLengthUnit(a->units)), a->output);
+         } else {
+           WriteOnTarget(out, stats.planted, a->target, a->map, a->target_units, a->output);
+         }
          double mean = 0, max = 0;
          ComTrackingError(out, com, &mean, &max);
          const GaitMeasures gait = MeasureGait(out);

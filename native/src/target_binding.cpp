@@ -31,6 +31,14 @@ Quat YawBetween(const Vec& from, const Vec& to) {
   return Quat(Eigen::AngleAxisd(angle, Vec::UnitZ()));
 }
 
+// Elevation of `v` above the horizontal, radians.
+double Pitch(const Vec& v) { return std::atan2(v.z(), std::hypot(v.x(), v.y())); }
+
+// A foot within this of the rig's pitch at the reference (ankle to toe) is
+// taken as standing as the rig's does: it only turns about the vertical, so
+// that its own height of ankle over toe is kept.
+constexpr double kFlatFootPitch = 30 * M_PI / 180;
+
 // The chain of bones strictly between `below` and `top` (top's ancestors up
 // to, not including, below), lowest first.
 std::vector<int> BonesBetween(const TargetSkeleton& s, int below, int top) {
@@ -93,9 +101,12 @@ TargetBinding BindTarget(const RigSkeleton& rig, const TargetSkeleton& target,
       align = FitThree({h[bone(kHead)] - h[b], h[bone(kLeftArm)] - h[b], h[bone(kRightArm)] - h[b]},
                        {rig_at(kHead) - rig_at(kSpine), rig_at(kLeftArm) - rig_at(kSpine),
                         rig_at(kRightArm) - rig_at(kSpine)});
-    } else if (j == kLeftFoot || j == kRightFoot) {
+    } else if ((j == kLeftFoot || j == kRightFoot) &&
+               std::abs(Pitch(body * target_dir(j)) - Pitch(rig_dir(j))) < kFlatFootPitch) {
       align = YawBetween(body * target_dir(j), rig_dir(j)) * body;
     } else {
+      // (A foot whose reference is far from the rig's pitch, as in BVH files
+      // whose rest is not a standing pose, swings like any bone.)
       // The head swings from the chest's alignment: the neck between them
       // shares the difference.
       const Quat base = j == kHead ? reference[bone(kSpine)] : reference_of(target.parents[b]);

@@ -1,6 +1,9 @@
 #include "poise/target_map.h"
 
 #include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "poise/joint_map.h"
 
@@ -51,6 +54,87 @@ TargetMap DetectTargetMap(const TargetSkeleton& skeleton) {
     // An End Site in the document is the bone's tail.
     if (end.joint >= 0) map.ends[j] = {end.joint, end.end_site};
   }
+  return map;
+}
+
+TargetMap ReadTargetMap(const TargetSkeleton& skeleton, const std::string& path) {
+  const std::string where = path + ": ";
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(where + "cannot open the bone map file");
+  nlohmann::json json;
+  try {
+    in >> json;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(where + "not valid JSON (" + e.what() + ")");
+  }
+  if (!json.is_object() || !json.contains("joints") || !json["joints"].is_object()) {
+    throw std::invalid_argument(where +
+                                "expected an object with a \"joints\" object, e.g. "
+                                "{\"joints\": {\"LeftArm\": \"upperarm_l\"}}");
+  }
+  std::string bone_list;
+  for (const std::string& name : skeleton.names) {
+    bone_list += (bone_list.empty() ? "" : ", ") + name;
+  }
+  const auto rig_joint = [&](const std::string& key) {
+    const int j = FindRigJoint(key);
+    if (j < 0) {
+      throw std::invalid_argument(where + "\"" + key + "\" is not a rig joint name");
+    }
+    return j;
+  };
+  // The first candidate the skeleton has: (bone, tail).
+  const auto point = [&](const std::string& key, const nlohmann::json& value, bool tails) {
+    std::vector<std::string> candidates;
+    if (value.is_string()) {
+      candidates.push_back(value.get<std::string>());
+    } else if (value.is_array()) {
+      for (const auto& v : value) {
+        if (v.is_string()) candidates.push_back(v.get<std::string>());
+      }
+    }
+    if (candidates.empty()) {
+      throw std::invalid_argument(where + "\"" + key +
+                                  "\": expected a bone name or a list of bone names");
+    }
+    for (std::string name : candidates) {
+      const bool end = tails && name.size() > 4 && name.compare(name.size() - 4, 4, "/end") == 0;
+      if (end) name.resize(name.size() - 4);
+      const int b = skeleton.Find(name);
+      if (b >= 0) return TargetPoint{b, end};
+    }
+    throw std::invalid_argument(where + "\"" + key + "\": the skeleton has no bone '" +
+                                candidates.front() + "'" +
+                                (candidates.size() > 1 ? " (nor any other candidate listed)" : "") +
+                                ". Its bones are: " + bone_list);
+  };
+  TargetMap map = DetectTargetMap(skeleton);
+  std::array<bool, kRigJointCount> given{};
+  for (const auto& [key, value] : json["joints"].items()) {
+    const int j = rig_joint(key);
+    map.bones[j] = point(key, value, false).bone;
+    map.ends[j] = TargetPoint{};  // the bone's own tail, unless "tails" says otherwise
+    given[j] = true;
+  }
+  if (json.contains("tails")) {
+    for (const auto& [key, value] : json["tails"].items()) {
+      const int j = rig_joint(key);
+      if (RigTailChild(j) >= 0) {
+        throw std::invalid_argument(where + "\"" + key +
+                                    "\" takes no tail: only Head, the hands and the feet do");
+      }
+      map.ends[j] = point(key, value, true);
+    }
+  }
+  std::string detected;
+  for (int j = 0; j < kRigJointCount; ++j) {
+    if (!given[j] && map.bones[j] >= 0) {
+      detected += (detected.empty() ? "" : ", ") + std::string(RigJointName(j));
+    }
+  }
+  map.family = "user";
+  map.notes.clear();
+  if (!detected.empty()) map.notes.push_back("not in " + path + ", detected: " + detected);
   return map;
 }
 

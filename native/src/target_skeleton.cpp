@@ -1,5 +1,6 @@
 #include "poise/target_skeleton.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -82,14 +83,29 @@ TargetSkeleton TargetSkeletonFromBvh(const BvhDocument& doc, double metres_per_u
   for (int j = 0; j < n; ++j) {
     Eigen::Vector3d tail;
     const std::vector<int> children = source.Children(j);
-    if (const auto end = source.EndSitePosition(j, rest)) {
+    const auto end = source.EndSitePosition(j, rest);
+    // The first child that starts away from the joint (1 mm): a child at the
+    // joint itself (CC3's FacialBone under its head) says nothing of its
+    // direction.
+    int away = -1;
+    for (int c : children) {
+      if ((rest.positions[c] - rest.positions[j]).norm() * metres_per_unit > 1e-3) {
+        away = c;
+        break;
+      }
+    }
+    if (end && (*end - rest.positions[j]).norm() * metres_per_unit > 1e-3) {
       tail = BvhToBlender(*end) * metres_per_unit;
-    } else if (!children.empty()) {
-      tail = out.heads[children.front()];
+    } else if (away >= 0) {
+      tail = out.heads[away];
     } else {
-      const Eigen::Vector3d along = BvhToBlender(doc.joints[j].offset);
+      // No end point (an End Site of 0 0 0, as MotionBuilder- and Maya-based
+      // exporters write, or none): the bone continues its own OFFSET by half
+      // its length, at least 1 cm.
+      const Eigen::Vector3d along = BvhToBlender(doc.joints[j].offset) * metres_per_unit;
+      const double length = std::max(0.5 * along.norm(), 0.01);
       tail = out.heads[j] +
-             (along.norm() > 1e-12 ? 0.01 * along.normalized() : Eigen::Vector3d(0, 0, 0.01));
+             length * (along.norm() > 1e-12 ? along.normalized() : Eigen::Vector3d(0, 0, 1));
     }
     out.tails.push_back(tail);
   }

@@ -39,6 +39,8 @@ poise_core_test(foot_lock_test foot_lock_test.cpp)
 poise_core_test(crouch_variant_test crouch_variant_test.cpp)
 poise_core_test(corpus_retarget_test corpus_retarget_test.cpp)
 poise_core_test(target_retarget_test target_retarget_test.cpp)
+poise_core_test(target_bvh_test target_bvh_test.cpp)
+target_compile_definitions(target_bvh_test PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME cli_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:poise> ${POISE_FIXTURES_DIR})

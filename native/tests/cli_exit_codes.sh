@@ -83,5 +83,21 @@ grep -q "69_01_1_60f.bvh: the seed's frame 59" "$scratch/err" || { echo "FAIL: t
 awk -F, 'NR == 1 { print; next } $1 >= 59 { $1 = $1 - 59; print }' OFS=, "$scratch/body.csv" > "$scratch/after.csv"
 expect 0 "a seed that leads into the path" -- "$poise" generate --com "$scratch/after.csv" --seed "$fixtures/mocap/69_01_1_60f.bvh" -o "$scratch/s.bvh"
 
+# --target writes the motion on another skeleton: the file's own joints (names, CHANNELS lines, OFFSETs).
+expect 0 "generate onto a target skeleton" -- "$poise" generate --com "$scratch/body.csv" -o "$scratch/on_woody.bvh" --target "$fixtures/mocap/wd2_cross_walk_0d_01_60f.bvh"
+for field in ROOT JOINT CHANNELS; do
+  [[ "$(grep -c "$field" "$fixtures/mocap/wd2_cross_walk_0d_01_60f.bvh")" == "$(grep -c "$field" "$scratch/on_woody.bvh")" ]] ||
+    { echo "FAIL: --target changed the skeleton's $field lines"; failures=$((failures + 1)); }
+done
+grep -q "Frame Time: 0.0333333" "$scratch/on_woody.bvh" || { echo "FAIL: --target did not write 30 fps"; failures=$((failures + 1)); }
+expect 2 "--map without --target" -- "$poise" generate --com "$scratch/body.csv" -o "$scratch/m.bvh" --map "$scratch/body.csv"
+expect 2 "--units with --target (the target's own units are written)" -- "$poise" generate --com "$scratch/body.csv" -o "$scratch/m.bvh" --target "$fixtures/mocap/69_01_1_60f.bvh" --units m
+printf '{"joints": {"LeftArm": "no_such_bone"}}' > "$scratch/bad_map.json"
+expect 1 "a map naming a bone the target lacks" -- "$poise" generate --com "$scratch/body.csv" -o "$scratch/m.bvh" --target "$fixtures/mocap/69_01_1_60f.bvh" --map "$scratch/bad_map.json"
+grep -q "bad_map.json.*no bone 'no_such_bone'" "$scratch/err" || { echo "FAIL: the reason does not name the map and the bone"; cat "$scratch/err"; failures=$((failures + 1)); }
+printf 'HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  End Site\n  {\n    OFFSET 0 10 0\n  }\n}\nMOTION\nFrames: 1\nFrame Time: 0.0333333\n0 90 0 0 0 0\n' > "$scratch/no_legs.bvh"
+expect 1 "a target without legs" -- "$poise" generate --com "$scratch/body.csv" -o "$scratch/m.bvh" --target "$scratch/no_legs.bvh"
+grep -q "no_legs.bvh: no bone is mapped to rig joint" "$scratch/err" || { echo "FAIL: the reason does not name the target and the missing joint"; cat "$scratch/err"; failures=$((failures + 1)); }
+
 echo "$failures failure(s)"
 [[ "$failures" -eq 0 ]]

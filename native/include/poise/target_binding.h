@@ -20,7 +20,10 @@
 //    direction (to the next mapped joint, or its end point) onto the rig
 //    bone's, applied after its parent's alignment;
 //  - a foot is only turned about the vertical, so a foot flat on the floor in
-//    the target's reference is flat when the rig's is;
+//    the target's reference is flat when the rig's is; but a foot whose
+//    reference points more than 30 degrees above or below the rig's (ankle to
+//    toe), as in BVH files whose rest is not a standing pose, swings like an
+//    arm;
 //  - a bone no rig joint drives keeps its reference pose relative to its
 //    parent (clavicles, twist and finger bones, a root bone above the hips).
 // The bones strictly between the Hips and Spine bones (lower spine), and

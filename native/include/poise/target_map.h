@@ -42,6 +42,17 @@ struct TargetMap {
 
 TargetMap DetectTargetMap(const TargetSkeleton& skeleton);
 
+// The map in a JSON file, the add-on's format (target_map.py, its presets):
+//   {"joints": {"Hips": "pelvis", "LeftArm": "upperarm_l", ...},
+//    "tails":  {"Head": "head/end", "LeftFoot": "ball_l"}}
+// Bone names are exact; "BONE/end" is the bone's tail; a value may be a list
+// of candidates, the first the skeleton has is taken (the shipped presets
+// list several). Rig joints the file leaves out are detected
+// (DetectTargetMap) and a note says which. Throws std::invalid_argument
+// naming the file, the key and what is wrong: unreadable file or JSON, a key
+// that is not a rig joint (or takes no tail), a bone the skeleton lacks.
+TargetMap ReadTargetMap(const TargetSkeleton& skeleton, const std::string& path);
+
 // "" when the map can be baked, else one sentence naming the rig joint, the
 // bone and what to do.
 std::string CheckTargetMap(const TargetSkeleton& skeleton, const TargetMap& map);

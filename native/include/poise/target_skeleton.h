@@ -47,8 +47,10 @@ void ValidateTargetSkeleton(const TargetSkeleton& skeleton);
 
 // The skeleton of a BVH file in its rest pose (every channel zero, the root at
 // its OFFSET), converted to metres (`metres_per_unit`) and Blender axes. A
-// joint's tail is its End Site, else its first child's origin, else a point
-// 1 cm along its own OFFSET direction (only an unmapped leaf has none).
+// joint's tail is its End Site, else the origin of its first child that
+// starts at least 1 mm away, else (an End Site of 0 0 0, as MotionBuilder-
+// and Maya-based exporters write, or a leaf without one) a point continuing
+// its own OFFSET by half its length, at least 1 cm.
 TargetSkeleton TargetSkeletonFromBvh(const BvhDocument& doc, double metres_per_unit);
 
 // The skeleton as a BVH document without frames (OFFSETs are head
