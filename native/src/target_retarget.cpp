@@ -13,18 +13,28 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-// The rig's Hips above its lowest foot point (ankle or toe tip) at rest.
+// Midway between the thighs' heads: where the legs hang from, the point by
+// which a target is placed (the bone a skeleton calls its hips starts
+// anywhere from the spine's base to above the legs: 6 cm below them on
+// Rigify's DEF-spine, 5 cm above on the rig).
+Vec HipJoints(const std::vector<Vec>& heads, const TargetMap& map) {
+  return 0.5 * (heads[map.bones[kLeftUpLeg]] + heads[map.bones[kRightUpLeg]]);
+}
+
+// The rig's hip joints (midway between the thighs' heads) above its lowest
+// foot point (ankle or toe tip) at rest.
 double RigHipsHeight(const RigSkeleton& rig) {
   const RigGlobalPose rest = ForwardKinematics(rig, RigPose());
   double low = INFINITY;
   for (int foot : {kLeftFoot, kRightFoot}) {
     low = std::min({low, rest.joint_positions[foot].z(), rest.tail_positions[foot].z()});
   }
-  return rest.joint_positions[kHips].z() - low;
+  return 0.5 * (rest.joint_positions[kLeftUpLeg].z() + rest.joint_positions[kRightUpLeg].z()) - low;
 }
 
-// The target's Hips above its lowest foot point, along its own up (feet to
-// head): a reference pose need not stand along Z (a BVH whose rest lies down).
+// The target's hip joints above its lowest foot point, along its own up
+// (feet to head): a reference pose need not stand along Z (a BVH whose rest
+// lies down).
 double TargetHipsHeight(const TargetSkeleton& t, const TargetMap& map) {
   const Vec feet = 0.5 * (t.heads[map.bones[kLeftFoot]] + t.heads[map.bones[kRightFoot]]);
   const Vec up = (t.heads[map.bones[kHead]] - feet).normalized();
@@ -32,7 +42,7 @@ double TargetHipsHeight(const TargetSkeleton& t, const TargetMap& map) {
   for (int foot : {kLeftFoot, kRightFoot}) {
     low = std::min({low, t.heads[map.bones[foot]].dot(up), TargetEndPoint(t, map, foot).dot(up)});
   }
-  return t.heads[map.bones[kHips]].dot(up) - low;
+  return HipJoints(t.heads, map).dot(up) - low;
 }
 
 }  // namespace
@@ -91,8 +101,13 @@ TargetMotion RetargetToTarget(const RigClip& clip, const std::vector<std::array<
     ForwardKinematics(clip.skeleton, clip.poses[f], &g);
     TargetPose& pose = out.poses[f];
     TargetWorldRotations(target, out.binding, g.rotations, &pose.rotations);
-    TargetForwardKinematics(target, hips, scaling.Apply(g.joint_positions[kHips]), pose.rotations,
-                            &pose.heads);
+    // The hips bone is put where it makes the target's hip joints land on
+    // the rig's (scaled): posed once at the origin, then moved.
+    TargetForwardKinematics(target, hips, Vec::Zero(), pose.rotations, &pose.heads);
+    const Vec rig_hip_joints =
+        0.5 * (g.joint_positions[kLeftUpLeg] + g.joint_positions[kRightUpLeg]);
+    const Vec root_head = scaling.Apply(rig_hip_joints) - HipJoints(pose.heads, map);
+    TargetForwardKinematics(target, hips, root_head, pose.rotations, &pose.heads);
     for (int side = 0; side < 2; ++side) {
       const int upleg = side == 0 ? kLeftUpLeg : kRightUpLeg;
       feet.rig_ankles[f][side] = scaling.Apply(g.joint_positions[upleg + 2]);

@@ -275,6 +275,28 @@ TEST(RetargetToTarget, AnyFacingRollsAndAPoseLandOnTheScaledRigJoints) {
   }
 }
 
+// A target is placed by its hip joints, not by the bone mapped to Hips:
+// Rigify's DEF-spine starts 6 cm below the thighs' heads, the rig's Hips 5 cm
+// above them. Placed by that bone, such a target's legs hung 11 cm too high
+// (its feet off the floor, out of re-planting's reach).
+TEST(RetargetToTarget, PlacesTheTargetByItsHipJointsWhereverItsHipsBoneStarts) {
+  const RigClip clip = TestClip();
+  for (const double drop : {0.11, -0.04}) {
+    TargetSkeleton t = RigLikeTarget(clip.skeleton, 1.1, Quat::Identity());
+    // The Hips bone starts `drop` lower, its tail where it was.
+    t.heads[kHips].z() -= drop;
+    const TargetMotion motion = RetargetToTarget(clip, {}, t, IdentityMap());
+    for (int f = 0; f < clip.frame_count(); ++f) {
+      const RigGlobalPose g = ForwardKinematics(clip.skeleton, clip.poses[f]);
+      for (int j = 1; j < kRigJointCount; ++j) {
+        EXPECT_LT((motion.poses[f].heads[j] - motion.scaling.Apply(g.joint_positions[j])).norm(),
+                  1e-3)
+            << RigJointName(j) << " frame " << f << " drop " << drop;
+      }
+    }
+  }
+}
+
 // Extra bones between the hips and the chest (Unreal's spine_01, spine_02)
 // share the bend at the rig's Spine: one third each, the chest all of it.
 TEST(RetargetToTarget, LowerSpineBonesShareTheSpinesBend) {

@@ -4,11 +4,14 @@
 // Per frame, parents first:
 //  - rotations: each target bone's world rotation from the rig's, relative to
 //    the reference pose both share (target_binding.h);
-//  - root: the Hips bone's head follows the rig's Hips joint, its path scaled
-//    by the ratio of leg lengths (target / rig, thigh plus shin) about the
-//    first frame's ground point, so that strides fit the target's legs, and
-//    its height above the floor scaled the same way about the standing
-//    height, so that the vertical bob is kept (TargetScaling);
+//  - root: the target's hip joints (midway between its thighs' heads) follow
+//    the rig's, their path scaled by the ratio of leg lengths (target / rig,
+//    thigh plus shin) about the first frame's ground point, so that strides
+//    fit the target's legs, and their height above the floor scaled the same
+//    way about the standing height, so that the vertical bob is kept
+//    (TargetScaling). The hip joints, not the bone mapped to Hips: that bone
+//    starts anywhere from the spine's base to above the legs (Rigify's
+//    DEF-spine 6 cm below the hip joints, the rig's Hips 5 cm above);
 //  - every other bone hangs from its parent by its reference offset: lengths
 //    are the target's own;
 //  - feet: where the rig holds a foot planted (the bake's contacts), the
@@ -36,8 +39,8 @@ namespace poise {
 struct TargetScaling {
   double scale = 1;               // target leg length / rig leg length
   Eigen::Vector2d origin{0, 0};   // ground point the path is scaled about
-  double rig_hips_height = 0;     // rig's Hips above its floor, at rest
-  double target_hips_height = 0;  // target's Hips above its floor, at the reference
+  double rig_hips_height = 0;     // rig's hip joints above its floor, at rest
+  double target_hips_height = 0;  // target's hip joints above its floor, at the reference
   Eigen::Vector3d Apply(const Eigen::Vector3d& rig_point) const;
   Eigen::Vector3d Invert(const Eigen::Vector3d& target_point) const;
 };
