@@ -31,6 +31,33 @@ def parse_args(extra=None):
     return parser.parse_args(argv)
 
 
+def add_target_bounds(parser):
+    """The bounds target_measures.measure_bake() asserts, as options (the
+    issue 20 figures), and --figures to keep what it measured."""
+    parser.add_argument("--joints-cm", type=float, default=2.0)
+    parser.add_argument("--skate-margin-cm-s", type=float, default=2.0)
+    parser.add_argument("--com-cm", type=float, default=3.0)
+    # A flip (a quaternion's sign or an Euler angle wrapping, a bone turning
+    # the long way round) turns a bone tens of degrees more than its rig joint
+    # in one frame. Turns otherwise equal the rig joint's (to 0.1 degree), but
+    # where the feet are re-planted: the legs' IK turns them a few degrees
+    # differently (measured: up to 3.7).
+    parser.add_argument("--turn-deg", type=float, default=10.0)
+    parser.add_argument("--no-replant", action="store_true",
+                        help="bake without re-planting the feet (to see the test fail)")
+    parser.add_argument("--figures", default="",
+                        help="write the measured figures per target to this JSON file")
+
+
+def write_figures(args, figures):
+    """Writes a list of target_measures.measure_bake() dicts to --figures."""
+    if args.figures:
+        import json
+        with open(args.figures, "w") as f:
+            json.dump(figures, f, indent=1)
+            f.write("\n")
+
+
 def enable_addon(args):
     if args.addon_dir not in sys.path:
         sys.path.insert(0, args.addon_dir)

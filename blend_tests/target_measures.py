@@ -14,12 +14,17 @@ Blender evaluates (pose bones after frame_set), independently of the core:
 - COM: the target's centre of mass with the rig's masses on its mapped
   segments, against the COM empty's path scaled as the root was;
 - rest: every bone's rest matrices and head and tail, to compare exactly.
+
+measure_bake() takes them all for one bake and asserts the issue's figures
+(poise_test_support.add_target_bounds() gives the bounds as options); check_keys() asserts how the
+target's action is keyed. The target tests (test_target_*.py) share both.
 """
 
 import bpy
 import numpy as np
 
-from poise import rig_math, target_map
+import poise_test_support as support
+from poise import action_io, rig_math, target_map
 
 CONTACT_HEIGHT = 0.025  # m, gait_metrics.h
 
@@ -151,3 +156,123 @@ def leg_length(obj, joints):
                            for j in ("UpLeg", "Leg", "Foot"))
         total += np.linalg.norm(knee - up) + np.linalg.norm(ankle - knee)
     return total / 2
+
+
+def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=None,
+                 label=None):
+    """Prints and checks the measures of one target bake (`result` from
+    target_bake.bake, at scene `frames`); returns them. `joints` and `tails`
+    (a map of the target's bones) say which bones to measure: by default the
+    ones the bake keyed; for a control rig, the deforming bones the controls
+    drive. `label` names the target in the messages."""
+    info = result["target"]
+    joints = info["joints"] if joints is None else joints
+    tails = info["tails"] if tails is None else tails
+    label = label or target.name
+    # Every half frame: the flips show between keys. The other measures are
+    # taken at the frames.
+    halves = np.arange(frames[0], frames[-1] + 0.25, 0.5)
+    heads, ends, half_rotations = joint_tracks(target, halves, joints, tails)
+    rig_heads, rig_tails, rig_half_rotations = rig_tracks(rig, halves)
+    heads, ends, rig_heads, rig_tails = heads[::2], ends[::2], rig_heads[::2], rig_tails[::2]
+    rotations = half_rotations[::2]
+    rig_inverse = np.linalg.inv(np.array(rig.matrix_world))
+
+    def rig_space(p):
+        return p @ rig_inverse[:3, :3].T + rig_inverse[:3, 3]
+
+    back = to_rig_size(heads, rig, info)
+    joint_error = np.linalg.norm(back - rig_space(rig_heads), axis=2) * 100
+    worst = np.unravel_index(joint_error.argmax(), joint_error.shape)
+
+    turn = np.abs(turn_degrees(half_rotations) - turn_degrees(rig_half_rotations))
+    turn_worst = np.unravel_index(turn.argmax(), turn.shape)
+
+    fps = bpy.context.scene.render.fps
+    feet = [rig_math.JOINTS.index(j) for j in ("LeftFoot", "RightFoot")]
+    target_skate = skating_cm_s(to_rig_size(heads[:, feet], rig, info),
+                                to_rig_size(ends[:, feet], rig, info), fps)
+    rig_skate = skating_cm_s(rig_space(rig_heads[:, feet]), rig_space(rig_tails[:, feet]), fps)
+
+    target_path = action_io.sample_world_location(bpy.context.scene, empty, frames)
+    path = from_rig_size(rig_space(target_path), rig, info)
+    com_error = np.linalg.norm(com(heads, ends) - path, axis=1) * 100
+
+    expected_scale = leg_length(target, joints) / leg_length(rig, {j: j for j in joints})
+    names = list(rig_math.JOINTS)
+    figures = {
+        "target": label, "blender": bpy.app.version_string,
+        "joints_mean_cm": float(joint_error.mean()), "joints_max_cm": float(joint_error.max()),
+        "worst_joint": "%s frame %d" % (names[worst[1]], frames[worst[0]]),
+        "turn_diff_max_deg": float(turn.max()),
+        "turn_worst": "%s frame %.1f" % (names[turn_worst[1]], halves[turn_worst[0]]),
+        "turn_max_deg": float(turn_degrees(rotations).max()),
+        "skating_cm_s": target_skate, "rig_skating_cm_s": rig_skate,
+        "com_mean_cm": float(com_error.mean()), "com_max_cm": float(com_error.max()),
+        "scale": info["scale"], "expected_scale": expected_scale,
+        "root_motion": info["root_motion"], "keyed": info["keyed"],
+        "replanted_frames": info["corrected_frames"],
+        "replant_max_cm": info["max_correction_m"] * 100,
+    }
+    print("%s (%s): joints %.2f cm mean, %.2f max (%s); turns within %.2f deg of the rig's "
+          "(%s; largest turn %.1f deg/frame); skating %.2f cm/s (rig %.2f); COM %.2f cm mean, "
+          "%.2f max; scale %.4f; root motion %s; %d bones keyed; feet re-planted on %d frames, "
+          "up to %.1f cm" % (label, info["map_source"], figures["joints_mean_cm"],
+                             figures["joints_max_cm"], figures["worst_joint"],
+                             figures["turn_diff_max_deg"], figures["turn_worst"],
+                             figures["turn_max_deg"], target_skate, rig_skate,
+                             figures["com_mean_cm"], figures["com_max_cm"], info["scale"],
+                             info["root_motion"], info["keyed"], info["corrected_frames"],
+                             figures["replant_max_cm"]))
+    support.check(abs(info["scale"] - expected_scale) < 1e-6,
+                  "%s: scale %.6f, the leg lengths say %.6f" % (label, info["scale"],
+                                                                expected_scale))
+    support.check(figures["joints_mean_cm"] <= args.joints_cm,
+                  "%s: mapped joints %.2f cm from the rig's on average (bound %.1f; worst %s)"
+                  % (label, figures["joints_mean_cm"], args.joints_cm, figures["worst_joint"]))
+    support.check(figures["turn_diff_max_deg"] <= args.turn_deg,
+                  "%s: a bone turns %.1f deg more or less than its rig joint in one frame (%s): "
+                  "a flip" % (label, figures["turn_diff_max_deg"], figures["turn_worst"]))
+    support.check(target_skate <= rig_skate + args.skate_margin_cm_s,
+                  "%s: feet skate %.2f cm/s, the rig's %.2f" % (label, target_skate, rig_skate))
+    support.check(figures["com_max_cm"] <= args.com_cm,
+                  "%s: COM %.2f cm from the scaled path (bound %.1f)"
+                  % (label, figures["com_max_cm"], args.com_cm))
+    return figures
+
+
+def check_keys(target, action, frames, modes_before):
+    """Every keyed curve has a key at every frame; rotation modes unchanged;
+    Euler bones keyed on rotation_euler, quaternion bones on
+    rotation_quaternion; locked channels not keyed."""
+    curves = support.fcurves(target)
+    support.check(target.animation_data.action == action, "the target's action is not the bake")
+    for fc in curves:
+        co = np.empty(2 * len(fc.keyframe_points))
+        fc.keyframe_points.foreach_get("co", co)
+        if fc.data_path.endswith('"]') and '["' in fc.data_path.split(".")[-1]:
+            continue  # a constant switch property
+        support.check(np.array_equal(co[0::2], frames),
+                      "%s[%d]: keys at %s..., expected one at every frame"
+                      % (fc.data_path, fc.array_index, co[0:6:2]))
+    by_bone = {}
+    for fc in curves:
+        if fc.data_path.startswith('pose.bones["'):
+            name = fc.data_path.split('"')[1]
+            by_bone.setdefault(name, set()).add((fc.data_path.split(".")[-1], fc.array_index))
+    for pb in target.pose.bones:
+        support.check(pb.rotation_mode == modes_before[pb.name],
+                      "bone %s: rotation mode changed from %s to %s"
+                      % (pb.name, modes_before[pb.name], pb.rotation_mode))
+        channels = by_bone.get(pb.name, set())
+        if not channels:
+            continue
+        wanted = {'QUATERNION': "rotation_quaternion",
+                  'AXIS_ANGLE': "rotation_axis_angle"}.get(pb.rotation_mode, "rotation_euler")
+        rotation = {c for c in channels if c[0].startswith("rotation")}
+        support.check(rotation and all(c[0] == wanted for c in rotation),
+                      "bone %s (%s) keyed on %s" % (pb.name, pb.rotation_mode, sorted(rotation)))
+        for axis in range(3):
+            if pb.lock_rotation[axis] and pb.rotation_mode not in ('QUATERNION', 'AXIS_ANGLE'):
+                support.check((wanted, axis) not in channels,
+                              "bone %s: locked rotation axis %d is keyed" % (pb.name, axis))
