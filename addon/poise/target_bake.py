@@ -60,12 +60,14 @@ def stored_map(obj):
     return joints, tails
 
 
-def store_map(obj, joints, tails, source="", switches=None):
+def store_map(obj, joints, tails, source="", switches=None, ik_snap=None):
     """Writes a map into the target's rows (one per rig joint), and the
-    switches it keys when given."""
+    switches it keys and the controls it can snap (a preset's) when given."""
     settings = obj.poise_target
     if switches is not None:
         settings.switches = json.dumps(switches)
+    if ik_snap is not None:
+        settings.ik_snap = json.dumps(ik_snap)
     settings.joints.clear()
     for j in JOINTS:
         row = settings.joints.add()
@@ -126,10 +128,13 @@ def prepare(context, name, job, report=core.print_report):
         source = obj.poise_target.map_source or "the Target bone map"
         text = obj.poise_target.switches
         switches = json.loads(text) if text else {}
+        text = obj.poise_target.ik_snap
+        ik_snap = json.loads(text) if text else {}
     else:
         found = target_detect.detect(obj)
-        joints, tails, source, switches = (found["joints"], found["tails"], found["source"],
-                                           found["switches"])
+        joints, tails, source, switches, ik_snap = (found["joints"], found["tails"],
+                                                    found["source"], found["switches"],
+                                                    found["ik_snap"])
     _check_map(obj, joints, tails)
     module = core._native()
     rig_matrix = job.matrix
@@ -158,11 +163,17 @@ def prepare(context, name, job, report=core.print_report):
     hips = bones[_JOINT_INDEX["Hips"]]
     mode, carrier = target_pose.choose_root_motion(obj, armature, hips,
                                                    obj.poise_target.root_motion)
-    channels = target_pose.ChannelPlan(obj, armature, driven, mode, carrier, hips)
+    # The controls a map snaps (Rigify's IK controls to the FK result), when
+    # the target is set to snap them and has them: (control, the bone mapped
+    # to the joint it follows).
+    snapped = [(armature.index[control], bones[_JOINT_INDEX[j]])
+               for j, control in ik_snap.items()
+               if obj.poise_target.snap_ik and control in armature.index]
+    channels = target_pose.ChannelPlan(obj, armature, driven, mode, carrier, hips, snapped)
     return TargetPlan(obj=obj, armature=armature, joints=joints, tails=tails, source=source,
                       detected=stored is None, bones=bones, ends=ends, channels=channels,
                       switch_map=switches, switches=_switches(obj, switches),
-                      replant=obj.poise_target.replant_feet)
+                      ik_snap_map=ik_snap, replant=obj.poise_target.replant_feet)
 
 
 def solve(context, job, plan):
@@ -177,7 +188,75 @@ def solve(context, job, plan):
                                        plan.ends, replant_feet=plan.replant)
     headings = module.facing_headings(rest.offsets, rest.end_offsets, root, rotations)
     keys, objects = target_pose.solve_keys(plan.channels, motion, job.matrix, headings)
+    if plan.channels.evaluated:
+        keys, objects = _solve_evaluated(context, plan, frames, motion, job.matrix, headings,
+                                         keys)
     return frames, motion, keys, objects
+
+
+# Solving against the evaluated parents: passes at most, and when they stop
+# (the parents' poses change less than this between passes, in metres and
+# matrix entries).
+EVALUATION_PASSES = 12
+EVALUATION_TOLERANCE = 1e-6
+
+
+def _solve_evaluated(context, plan, frames, motion, rig_matrix, headings, keys):
+    """The keys of a target whose keyed bones hang below constrained bones
+    (a control rig: Rigify's FK controls under its MCH bones, which copy
+    the torso's rotation, follow switches, ...): the rest chain does not say
+    where Blender puts their parents, so each pass keys the target with the
+    last pass's keys, reads the parents' poses Blender evaluates, and solves
+    again, until those poses stop changing (a pass settles at least one more
+    level of the hierarchy). The target's action and the scene's frame are
+    restored after each pass."""
+    obj = plan.obj
+    bones = plan.channels.evaluated
+    previous = None
+    for _ in range(EVALUATION_PASSES):
+        action = target_pose.write_action(obj, obj.name + ".poise_solving", frames, keys,
+                                          plan.switches)
+        try:
+            parents = _evaluated_parents(context, obj, action, frames, plan.armature, bones)
+        finally:
+            bpy.data.actions.remove(action)
+        keys, objects = target_pose.solve_keys(plan.channels, motion, rig_matrix, headings,
+                                               parents)
+        if previous is not None and max(np.abs(parents[b] - previous[b]).max()
+                                        for b in bones) < EVALUATION_TOLERANCE:
+            break
+        previous = parents
+    return keys, objects
+
+
+def _evaluated_parents(context, obj, action, frames, armature, bones):
+    """{bone index: (N, 4, 4)} the armature-space poses of `bones`' parents
+    that Blender evaluates at `frames` with `action` on `obj`; obj's own
+    action (and slot) and the current frame are put back."""
+    scene = context.scene
+    current, subframe = scene.frame_current, scene.frame_subframe
+    anim = obj.animation_data
+    had_anim = anim is not None
+    before = anim.action if had_anim else None
+    slot = getattr(anim, "action_slot", None) if had_anim else None
+    pose_bones = [obj.pose.bones[armature.names[b]] for b in bones]
+    out = {b: np.empty((len(frames), 4, 4)) for b in bones}
+    try:
+        action_io.set_action(obj, action)
+        for k, frame in enumerate(frames):
+            whole = int(np.floor(frame))
+            scene.frame_set(whole, subframe=float(frame - whole))
+            for b, pb in zip(bones, pose_bones):
+                out[b][k] = np.array(pb.parent.matrix) if pb.parent is not None else np.eye(4)
+    finally:
+        if had_anim:
+            obj.animation_data.action = before
+            if slot is not None and before is not None:
+                obj.animation_data.action_slot = slot
+        else:
+            obj.animation_data_clear()
+        scene.frame_set(current, subframe=subframe)
+    return out
 
 
 def finish(context, job, plan, report=core.print_report):
@@ -200,7 +279,7 @@ def finish(context, job, plan, report=core.print_report):
     # Nothing can fail from here on.
     previous = action_io.assign_action(obj, action, bake_prefix=obj.name + core.BAKE_SUFFIX)
     if plan.detected:
-        store_map(obj, plan.joints, plan.tails, plan.source, plan.switch_map)
+        store_map(obj, plan.joints, plan.tails, plan.source, plan.switch_map, plan.ik_snap_map)
     keyed = len(plan.channels.keyed)
     settings = obj.poise_target
     settings.bake_action = action.name

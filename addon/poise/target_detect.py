@@ -42,7 +42,8 @@ def constrained(obj, bone_name):
 def detect(obj):
     """The map found for `obj`: dict(joints: joint -> bone name ('' where
     unknown), tails: joint -> end point name, source: a phrase saying where
-    the map came from, switches: {bone: {property: value}} a preset keys)."""
+    the map came from, switches: {bone: {property: value}} a preset keys,
+    ik_snap: {joint: control} the controls a preset can snap to a joint)."""
     names = [b.name for b in obj.data.bones]
     matching = []
     for key, title, _ in target_map.shipped_presets():
@@ -50,11 +51,13 @@ def detect(obj):
         if target_map.matched_joints(data, names) == len(JOINTS):
             joints, tails = target_map.resolve(data, names)
             free = not any(constrained(obj, joints[j]) for j in JOINTS)
-            matching.append((not free, title, joints, tails, data.get("switches", {})))
+            matching.append((not free, title, joints, tails, data.get("switches", {}),
+                             data.get("ik_snap", {})))
     if matching:
         matching.sort(key=lambda m: (m[0], m[1]))
-        _, title, joints, tails, switches = matching[0]
-        return dict(joints=joints, tails=tails, source="preset '%s'" % title, switches=switches)
+        _, title, joints, tails, switches, ik_snap = matching[0]
+        return dict(joints=joints, tails=tails, source="preset '%s'" % title, switches=switches,
+                    ik_snap=ik_snap)
     armature = TargetArmature(obj, np.eye(4))
     found = _native().detect_target_map(*armature.skeleton_arguments())
     joints = {j: armature.names[b] if b >= 0 else "" for j, b in zip(JOINTS, found["bones"])}
@@ -66,4 +69,4 @@ def detect(obj):
     source = "detected from the bone names (%s)" % found["family"]
     if missing:
         source += "; not found: %s" % ", ".join(missing)
-    return dict(joints=joints, tails=tails, source=source, switches={})
+    return dict(joints=joints, tails=tails, source=source, switches={}, ik_snap={})

@@ -29,8 +29,9 @@ from .rig_armature import PoiseError
 
 # Root motion: where the travel goes.
 ROOT_MOTION = (
-    ('AUTO', "As set up", "On the root bone when the hips have one above them, else on the "
-     "armature object when its location is animated, else on the hips bone"),
+    ('AUTO', "As set up", "On the root bone when the hips have one above them (one free to "
+     "move: not locked or constrained), else on the armature object when its location is "
+     "animated, else on the hips bone"),
     ('ROOT_BONE', "Root bone", "Travel and facing on the bone at the top of the hips' "
      "hierarchy; the hips keep the bob and sway"),
     ('OBJECT', "Object", "Travel and facing on the armature object's location and rotation"),
@@ -47,7 +48,12 @@ def choose_root_motion(obj, armature, hips, wanted):
     PoiseError saying why it cannot be used."""
     top = armature.ancestors(hips)[-1] if armature.parents[hips] >= 0 else -1
     if wanted == 'AUTO':
-        if top >= 0:
+        top_pb = obj.pose.bones[armature.names[top]] if top >= 0 else None
+        # A top bone that cannot carry the path (a control rig's mechanism
+        # bone above the hips control: Rigify's MCH-torso.parent, its location
+        # locked and set by a constraint) is no root bone.
+        if top_pb is not None and not all(top_pb.lock_location) and \
+                not armature.bones[top].use_connect and not _overriding_constraints(top_pb):
             wanted = 'ROOT_BONE'
         elif any(fc.data_path == "location" for fc in action_io.fcurves(obj)):
             wanted = 'OBJECT'
@@ -73,17 +79,26 @@ def choose_root_motion(obj, armature, hips, wanted):
 class ChannelPlan:
     """Which bones are keyed and how (from prepare, before anything is made)."""
 
-    def __init__(self, obj, armature, mapped, mode, carrier, hips):
+    def __init__(self, obj, armature, mapped, mode, carrier, hips, snapped=()):
         self.obj, self.armature, self.mode, self.carrier, self.hips = (obj, armature, mode,
                                                                        carrier, hips)
         self.driven = sorted(mapped)  # bones whose world rotation the core gives
-        keyed = set(self.driven)
+        # [(control, followed)]: controls keyed to stay where they are at rest
+        # relative to a driven bone (Rigify's IK controls snapped to FK).
+        self.snapped = [(c, f) for c, f in snapped if c not in self.driven and c != carrier]
+        keyed = set(self.driven) | {c for c, _ in self.snapped}
         if carrier >= 0:
             keyed.add(carrier)
         for b in list(keyed):
             keyed.update(armature.ancestors(b))
         self.keyed = sorted(keyed)  # bone indices are parents first
-        self.at_rest = sorted(keyed - set(self.driven) - {carrier})
+        self.at_rest = sorted(keyed - set(self.driven) - {carrier}
+                              - {c for c, _ in self.snapped})
+        # Keyed bones below a constrained bone: Blender's pose of their parents
+        # is not the rest chain's, so solve_keys takes it as evaluated.
+        self.evaluated = [b for b in self.keyed if any(
+            _overriding_constraints(obj.pose.bones[armature.names[a]])
+            for a in armature.ancestors(b))]
         self.pose_bones = [obj.pose.bones[name] for name in armature.names]
         hips_bone = armature.bones[hips]
         if hips_bone.use_connect:
@@ -104,6 +119,12 @@ class ChannelPlan:
                                  "carry the root's path: unlock it, or set Root motion to "
                                  "Object" % (pb.name, obj.name))
         self.located = located
+
+
+def _overriding_constraints(pb):
+    """The enabled constraints of pose bone `pb` (any that change its pose)."""
+    return [c for c in pb.constraints if not c.mute and c.influence > 0.0
+            and getattr(c, "enabled", True)]
 
 
 def _rotation_channels(pb, basis_rotation):
@@ -179,11 +200,31 @@ class TargetKeys:
             self.curves.append((data_path, i, np.asarray(values)[:, i], group))
 
 
-def solve_keys(plan, motion, rig_matrix, headings):
+def _location(bone, rel, basis):
+    """The location channels (N, 3) that give basis matrices (N, 4, 4): the
+    basis translation for a bone with Local Location (Blender's default),
+    else the same translation in its parent's axes (Rigify's IK controls
+    have Local Location off)."""
+    if bone.use_local_location:
+        return basis[:, :3, 3]
+    return basis[:, :3, 3] @ np.asarray(rel)[:3, :3].T
+
+
+def _local_translation(bone, rel, location):
+    """Inverse of _location: the basis translation location channels give."""
+    if bone.use_local_location:
+        return location
+    return location @ np.asarray(rel)[:3, :3]
+
+
+def solve_keys(plan, motion, rig_matrix, headings, parents=None):
     """TargetKeys for the core's result `motion` (dict from
     _poise.retarget_to_target, rig space), `rig_matrix` the rig's world
     matrix, `headings` (N,) the rig's facing per frame (radians about Z, rig
-    space). Also returns the object's world matrices per frame (N, 4, 4)."""
+    space). Also returns the object's world matrices per frame (N, 4, 4).
+    `parents` ({bone index: (N, 4, 4)}), when given, are the armature-space
+    poses of those bones' parents as Blender evaluates them (constraints
+    and drivers included), used instead of the rest chain's."""
     armature, obj = plan.armature, plan.obj
     rotations, heads = np.asarray(motion["rotations"]), np.asarray(motion["heads"])
     n = len(rotations)
@@ -215,6 +256,8 @@ def solve_keys(plan, motion, rig_matrix, headings):
         parent = armature.parents[b]
         rel = rest[b] if parent < 0 else np.linalg.inv(rest[parent]) @ rest[b]
         parent_pose = pose[parent] if parent >= 0 else np.eye(4)
+        if parents is not None and b in parents:
+            parent_pose = parents[b]
         pb = plan.pose_bones[b]
         if b in driven or b == plan.carrier:
             if b in driven:
@@ -228,9 +271,10 @@ def solve_keys(plan, motion, rig_matrix, headings):
             location = np.tile(np.array(pb.location, dtype=float), (n, 1))
             if b in plan.located:
                 free = tuple(i for i in range(3) if not pb.lock_location[i])
-                location[:, free] = basis[:, :3, 3][:, free]
+                location[:, free] = _location(armature.bones[b], rel, basis)[:, free]
                 keys.add(bone_path(pb.name, "location"), location, free, pb.name)
-            actual = target_math.transform(actual_rotation, location)
+            actual = target_math.transform(actual_rotation,
+                                           _local_translation(armature.bones[b], rel, location))
         elif b in plan.at_rest:
             path, values, components, actual_rotation = _rotation_channels(
                 pb, np.tile(np.eye(3), (n, 1, 1)))
@@ -241,6 +285,23 @@ def solve_keys(plan, motion, rig_matrix, headings):
         else:
             actual = np.repeat(np.array(pb.matrix_basis, dtype=float)[None], n, axis=0)
         pose[b] = parent_pose @ rel @ actual
+    # Snapped controls, once the bones they follow are solved: where they are
+    # at rest relative to the followed bone.
+    for control, followed in plan.snapped:
+        parent = armature.parents[control]
+        rel = rest[control] if parent < 0 else np.linalg.inv(rest[parent]) @ rest[control]
+        parent_pose = pose[parent] if parent >= 0 else np.eye(4)
+        if parents is not None and control in parents:
+            parent_pose = parents[control]
+        desired = pose[followed] @ np.linalg.inv(rest[followed]) @ rest[control]
+        basis = np.linalg.inv(rel) @ np.linalg.inv(parent_pose) @ desired
+        pb = plan.pose_bones[control]
+        path, values, components, _ = _rotation_channels(pb, basis[:, :3, :3])
+        keys.add(bone_path(pb.name, path), values, components, pb.name)
+        location = np.tile(np.array(pb.location, dtype=float), (n, 1))
+        free = tuple(i for i in range(3) if not pb.lock_location[i])
+        location[:, free] = _location(armature.bones[control], rel, basis)[:, free]
+        keys.add(bone_path(pb.name, "location"), location, free, pb.name)
     if plan.mode == 'OBJECT':
         keys.add("location", objects[:, :3, 3], (0, 1, 2), "Object Transforms")
         path, values, components = _object_rotation_channels(obj, objects[:, :3, :3])

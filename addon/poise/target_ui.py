@@ -37,6 +37,12 @@ class PoiseTargetSettings(bpy.types.PropertyGroup):
     map_source: StringProperty(name="Map from", description="Where the map came from")
     switches: StringProperty(description="JSON {bone: {property: value}} keyed with each bake "
                              "(a preset's IK/FK switches)")
+    ik_snap: StringProperty(description="JSON {rig joint: control}: controls the map can key "
+                            "to follow the joint's bone (a preset's IK controls)")
+    snap_ik: BoolProperty(name="Snap IK controls", default=True,
+                          description="Key the map's IK controls (e.g. Rigify's hand_ik, "
+                          "foot_ik) where the baked FK chain puts the hands and feet; off: "
+                          "leave them as they are")
     reference_pose: StringProperty(description="JSON of the stored reference pose (pose-bone "
                                    "matrices); empty: the rest pose is the reference")
     root_motion: EnumProperty(name="Root motion", items=target_pose.ROOT_MOTION, default='AUTO')
@@ -93,7 +99,7 @@ class POISE_OT_target_detect_map(_TargetOperator, bpy.types.Operator):
         def detect():
             found = target_detect.detect(target)
             target_bake.store_map(target, found["joints"], found["tails"], found["source"],
-                                  found["switches"])
+                                  found["switches"], found["ik_snap"])
             self.report({'INFO'}, "Bone map of '%s': %s" % (target.name, found["source"]))
         return _run(self, detect)
 
@@ -107,7 +113,7 @@ def apply_preset(target, path):
     joints, tails = target_map.resolve(data, names)
     target_bake.store_map(target, joints, tails,
                           "preset '%s'" % data.get("name", bpy.path.basename(path)),
-                          data.get("switches", {}))
+                          data.get("switches", {}), data.get("ik_snap", {}))
     return target_map.matched_joints(data, names)
 
 
@@ -250,6 +256,8 @@ class POISE_PT_target(bpy.types.Panel):
         col = layout.column(align=True)
         col.prop(settings, "root_motion")
         col.prop(settings, "replant_feet")
+        if settings.ik_snap and settings.ik_snap != "{}":
+            col.prop(settings, "snap_ik")
         row = layout.row(align=True)
         row.operator("poise.target_set_reference", text="Pose Is Reference")
         row.operator("poise.target_clear_reference", text="Rest Is Reference")
