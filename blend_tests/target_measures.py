@@ -59,19 +59,28 @@ def sample(obj, frames, names):
     return {n: tuple(np.array(v) for v in values) for n, values in out.items()}
 
 
+def _bone(point):
+    """The bone of a point: 'BONE' (its head) or 'BONE/end' (its tail)."""
+    return point[:-len(target_map.END_SUFFIX)] if point.endswith(target_map.END_SUFFIX) else point
+
+
 def joint_tracks(obj, frames, joints, tails):
     """(heads (N, 15, 3), ends (N, 15, 3), rotations (N, 15, 4)) of a target
-    for the rig's joints: the mapped bones' heads, each joint's end (the next
+    for the rig's joints: the mapped bones' heads (or tails, for a joint mapped
+    to 'BONE/end'), each joint's end (the next
     joint's head, or the end point), their world rotations."""
-    names = set(joints[j] for j in rig_math.JOINTS)
+    names = set(_bone(joints[j]) for j in rig_math.JOINTS)
     for j in target_map.END_JOINTS:
         point = tails.get(j, "")
         if point:
             names.add(point[:-len(target_map.END_SUFFIX)]
                       if point.endswith(target_map.END_SUFFIX) else point)
     tracks = sample(obj, frames, sorted(names))
-    heads = np.stack([tracks[joints[j]][0] for j in rig_math.JOINTS], axis=1)
-    rotations = np.stack([tracks[joints[j]][2] for j in rig_math.JOINTS], axis=1)
+    # A joint measured at a bone's tail ("BONE/end"): where that bone ends.
+    at_tail = [joints[j].endswith(target_map.END_SUFFIX) for j in rig_math.JOINTS]
+    heads = np.stack([tracks[_bone(joints[j])][1 if tail else 0]
+                      for j, tail in zip(rig_math.JOINTS, at_tail)], axis=1)
+    rotations = np.stack([tracks[_bone(joints[j])][2] for j in rig_math.JOINTS], axis=1)
     ends = np.empty_like(heads)
     for k, j in enumerate(rig_math.JOINTS):
         child = rig_math.TAIL_CHILDREN[k]
@@ -80,7 +89,7 @@ def joint_tracks(obj, frames, joints, tails):
             continue
         point = tails.get(j, "")
         if not point:
-            ends[:, k] = tracks[joints[j]][1]
+            ends[:, k] = tracks[_bone(joints[j])][1]
         elif point.endswith(target_map.END_SUFFIX):
             ends[:, k] = tracks[point[:-len(target_map.END_SUFFIX)]][1]
         else:
@@ -159,12 +168,19 @@ def leg_length(obj, joints):
 
 
 def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=None,
-                 label=None):
+                 label=None, centred=False):
     """Prints and checks the measures of one target bake (`result` from
     target_bake.bake, at scene `frames`); returns them. `joints` and `tails`
     (a map of the target's bones) say which bones to measure: by default the
     ones the bake keyed; for a control rig, the deforming bones the controls
-    drive. `label` names the target in the messages."""
+    drive. `label` names the target in the messages.
+
+    `centred`: the joints bound is asserted on the joints' positions about
+    their centroid, frame by frame (both skeletons' centroids put on each
+    other), for a target of other proportions than the rig's (a generated
+    or captured skeleton, hips and shoulders placed otherwise), whose joints
+    are a few centimetres off the rig's even at rest; where the body goes is
+    asserted by the COM bound. Both figures are returned."""
     info = result["target"]
     joints = info["joints"] if joints is None else joints
     tails = info["tails"] if tails is None else tails
@@ -182,7 +198,11 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
         return p @ rig_inverse[:3, :3].T + rig_inverse[:3, 3]
 
     back = to_rig_size(heads, rig, info)
-    joint_error = np.linalg.norm(back - rig_space(rig_heads), axis=2) * 100
+    raw_error = np.linalg.norm(back - rig_space(rig_heads), axis=2) * 100
+    about = rig_space(rig_heads)
+    centred_error = np.linalg.norm((back - back.mean(axis=1, keepdims=True))
+                                   - (about - about.mean(axis=1, keepdims=True)), axis=2) * 100
+    joint_error = centred_error if centred else raw_error
     worst = np.unravel_index(joint_error.argmax(), joint_error.shape)
 
     turn = np.abs(turn_degrees(half_rotations) - turn_degrees(rig_half_rotations))
@@ -203,6 +223,9 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
     figures = {
         "target": label, "blender": bpy.app.version_string,
         "joints_mean_cm": float(joint_error.mean()), "joints_max_cm": float(joint_error.max()),
+        "joints_raw_mean_cm": float(raw_error.mean()),
+        "joints_centred_mean_cm": float(centred_error.mean()), "centred": centred,
+        "joints_per_joint_cm": {j: float(joint_error[:, k].mean()) for k, j in enumerate(names)},
         "worst_joint": "%s frame %d" % (names[worst[1]], frames[worst[0]]),
         "turn_diff_max_deg": float(turn.max()),
         "turn_worst": "%s frame %.1f" % (names[turn_worst[1]], halves[turn_worst[0]]),
@@ -214,10 +237,12 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
         "replanted_frames": info["corrected_frames"],
         "replant_max_cm": info["max_correction_m"] * 100,
     }
-    print("%s (%s): joints %.2f cm mean, %.2f max (%s); turns within %.2f deg of the rig's "
+    print("%s (%s): joints %.2f cm mean%s, %.2f max (%s); turns within %.2f deg of the rig's "
           "(%s; largest turn %.1f deg/frame); skating %.2f cm/s (rig %.2f); COM %.2f cm mean, "
           "%.2f max; scale %.4f; root motion %s; %d bones keyed; feet re-planted on %d frames, "
           "up to %.1f cm" % (label, info["map_source"], figures["joints_mean_cm"],
+                             " about their centroid (%.2f as placed)" % raw_error.mean()
+                             if centred else "",
                              figures["joints_max_cm"], figures["worst_joint"],
                              figures["turn_diff_max_deg"], figures["turn_worst"],
                              figures["turn_max_deg"], target_skate, rig_skate,
@@ -259,7 +284,10 @@ def check_keys(target, action, frames, modes_before):
     for fc in curves:
         if fc.data_path.startswith('pose.bones["'):
             name = fc.data_path.split('"')[1]
-            by_bone.setdefault(name, set()).add((fc.data_path.split(".")[-1], fc.array_index))
+            prop = fc.data_path[len('pose.bones["') + len(name) + 2:]
+            if prop.startswith("["):
+                continue  # a custom property (a switch), not a channel
+            by_bone.setdefault(name, set()).add((prop.lstrip("."), fc.array_index))
     for pb in target.pose.bones:
         support.check(pb.rotation_mode == modes_before[pb.name],
                       "bone %s: rotation mode changed from %s to %s"
