@@ -26,7 +26,7 @@ endif()
 # Registered even before the venvs exist: a missing one fails, saying why.
 set(POISE_BPY_SERIES 4.2 4.5 5.0 CACHE STRING "bpy versions the blend tests run in")
 set(_bpy_tests register operator_errors bake_scene import_extract facing bake_cancel
-    save_reopen out_of_reach target_bake target_errors target_presets
+    save_reopen out_of_reach target_bake target_errors target_presets target_rigify
     capture_to_rig continue_bake bake_report)
 foreach(_series IN LISTS POISE_BPY_SERIES)
   set(_venv ${CMAKE_BINARY_DIR}/bpy-${_series})
@@ -98,6 +98,11 @@ poise_blend_test(blend_out_of_reach test_out_of_reach.py)
 poise_blend_test(blend_target_bake test_target_bake.py)
 poise_blend_test(blend_target_errors test_target_errors.py)
 poise_blend_test(blend_target_presets test_target_presets.py)
+# Rigify's generated human rig (Blender's bundled add-on): its DEF bones and
+# its FK controls, IK snapped and not. Fails on the issue's figures until the
+# core places a target by its hip joints rather than its hips bone's head
+# (Rigify's DEF-spine starts 6 cm below the hip joints: the legs float).
+poise_blend_test(blend_target_rigify test_target_rigify.py)
 poise_blend_test(blend_capture_to_rig test_capture_to_rig.py)
 poise_blend_test(blend_continue_bake test_continue_bake.py)
 poise_blend_test(blend_bake_report test_bake_report.py)
