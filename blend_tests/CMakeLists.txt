@@ -26,7 +26,7 @@ endif()
 # Registered even before the venvs exist: a missing one fails, saying why.
 set(POISE_BPY_SERIES 4.2 4.5 5.0 CACHE STRING "bpy versions the blend tests run in")
 set(_bpy_tests register operator_errors bake_scene import_extract facing bake_cancel
-    save_reopen out_of_reach target_bake target_errors target_presets target_rigify
+    save_reopen out_of_reach target_bake target_errors target_presets
     capture_to_rig continue_bake bake_report)
 foreach(_series IN LISTS POISE_BPY_SERIES)
   set(_venv ${CMAKE_BINARY_DIR}/bpy-${_series})
@@ -44,6 +44,13 @@ foreach(_series IN LISTS POISE_BPY_SERIES)
     set_tests_properties(bpy${_series}_install_extension PROPERTIES
                          FIXTURES_REQUIRED poise_fresh_extension)
   endif()
+  # Rigify (its generate step and three bakes, 1.5-2 minutes a version): in
+  # 4.5 LTS only of the wheels, beside 3.4, to keep CI under 20 minutes.
+  if(_series STREQUAL "4.5")
+    add_test(NAME bpy${_series}_target_rigify
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bpy.sh ${_venv} ${_home}/target_rigify
+              ${CMAKE_CURRENT_SOURCE_DIR}/test_target_rigify.py -- ${_args})
+  endif()
   # The 10,000-frame bake bench (docs/results.md), timed in this version.
   add_test(NAME bpy${_series}_bench
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bpy.sh ${_venv} ${_home}/bench
@@ -55,7 +62,7 @@ foreach(_series IN LISTS POISE_BPY_SERIES)
   set_tests_properties(bpy${_series}_fails_on_purpose PROPERTIES WILL_FAIL TRUE)
   set_property(TEST bpy${_series}_bench bpy${_series}_fails_on_purpose
                APPEND PROPERTY LABELS bpy bpy-${_series})
-  foreach(_test IN LISTS _bpy_tests ITEMS install_extension)
+  foreach(_test IN LISTS _bpy_tests ITEMS install_extension target_rigify)
     if(TEST bpy${_series}_${_test})
       set_tests_properties(bpy${_series}_${_test} PROPERTIES
                            LABELS "blend;bpy;bpy-${_series}" TIMEOUT 300
@@ -99,9 +106,8 @@ poise_blend_test(blend_target_bake test_target_bake.py)
 poise_blend_test(blend_target_errors test_target_errors.py)
 poise_blend_test(blend_target_presets test_target_presets.py)
 # Rigify's generated human rig (Blender's bundled add-on): its DEF bones and
-# its FK controls, IK snapped and not. Fails on the issue's figures until the
-# core places a target by its hip joints rather than its hips bone's head
-# (Rigify's DEF-spine starts 6 cm below the hip joints: the legs float).
+# its FK controls, IK snapped and not (joint and COM bounds at Rigify's
+# anatomy: test_target_rigify.py says why).
 poise_blend_test(blend_target_rigify test_target_rigify.py)
 poise_blend_test(blend_capture_to_rig test_capture_to_rig.py)
 poise_blend_test(blend_continue_bake test_continue_bake.py)

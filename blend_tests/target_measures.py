@@ -103,15 +103,21 @@ def rig_tracks(rig, frames):
     return tuple(np.stack([tracks[j][i] for j in rig_math.JOINTS], axis=1) for i in range(3))
 
 
-def to_rig_size(points, rig, scaling):
+def to_rig_size(points, rig, scaling, floor=False):
     """World points of the target -> the rig's space and size: the inverse of
-    the root scaling (target_retarget.h TargetScaling)."""
+    the root scaling (target_retarget.h TargetScaling), which puts the
+    target's hip joints on the rig's. With `floor`, heights are scaled about
+    the floor instead (a foot on the target's floor is on the rig's): for the
+    gait measure, whose contacts are heights above the floor."""
     inverse = np.linalg.inv(np.array(rig.matrix_world))
     p = np.asarray(points) @ inverse[:3, :3].T + inverse[:3, 3]
     origin, s = np.asarray(scaling["origin"]), scaling["scale"]
     out = p.copy()
     out[..., :2] = origin + (p[..., :2] - origin) / s
-    out[..., 2] = scaling["rig_hips_height"] + (p[..., 2] - scaling["target_hips_height"]) / s
+    if floor:
+        out[..., 2] = p[..., 2] / s
+    else:
+        out[..., 2] = scaling["rig_hips_height"] + (p[..., 2] - scaling["target_hips_height"]) / s
     return out
 
 
@@ -210,8 +216,8 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
 
     fps = bpy.context.scene.render.fps
     feet = [rig_math.JOINTS.index(j) for j in ("LeftFoot", "RightFoot")]
-    target_skate = skating_cm_s(to_rig_size(heads[:, feet], rig, info),
-                                to_rig_size(ends[:, feet], rig, info), fps)
+    target_skate = skating_cm_s(to_rig_size(heads[:, feet], rig, info, floor=True),
+                                to_rig_size(ends[:, feet], rig, info, floor=True), fps)
     rig_skate = skating_cm_s(rig_space(rig_heads[:, feet]), rig_space(rig_tails[:, feet]), fps)
 
     target_path = action_io.sample_world_location(bpy.context.scene, empty, frames)

@@ -44,9 +44,14 @@ def preset_armature(context, rig, key, data):
             else name
         if bone in joints.values():
             continue
-        tip = rest[j][1]
-        # The end bone starts at the joint's tail; a "BONE/end" tail is its tail.
-        specs.append((bone, joints[j], tip, tip + (tip - rest[j][0]) * 0.3, 0))
+        head, tip = rest[j]
+        # The end point is where the rig's is: a "BONE/end" tail is the tail
+        # of an end bone ending at the joint's tail, a plain BONE the head of
+        # one starting there (so that the armature is the rig's own shape).
+        if name.endswith(target_map.END_SUFFIX):
+            specs.append((bone, joints[j], head + (tip - head) * 0.7, tip, 0))
+        else:
+            specs.append((bone, joints[j], tip, tip + (tip - head) * 0.3, 0))
     return target_rigs.make_armature(context, "Preset_" + key, specs, (0.0, -3.0, 0.0))
 
 

@@ -14,6 +14,8 @@ using Vec = Eigen::Vector3d;
 // Corrections smaller than this are not worth an IK solve (metres).
 constexpr double kNoCorrection = 1e-4;
 constexpr double kCountedCorrection = 1e-3;
+// How far below the ankle the rig's toe tip must be for it to be the pivot.
+constexpr double kToePivotDrop = 0.02;
 
 enum LegPart : unsigned char { kNotLeg, kThigh, kShin, kFoot };
 
@@ -106,8 +108,23 @@ TargetFeetStats ReplantTargetFeet(const TargetSkeleton& target, const TargetMap&
     const int foot = map.bones[side == 0 ? kLeftFoot : kRightFoot];
     std::vector<Vec> delta(n);
     std::vector<bool> contact(n);
+    // The target's toe tip in the foot bone's frame.
+    const int joint = side == 0 ? kLeftFoot : kRightFoot;
+    const Vec toe_in_bone = target.rotations[foot].conjugate() *
+                            (TargetEndPoint(target, map, joint) - target.heads[foot]);
+    const bool toes = static_cast<int>(input.rig_toes.size()) == n;
     for (int f = 0; f < n; ++f) {
-      delta[f] = input.rig_ankles[f][side] - (*poses)[f].heads[foot];
+      const TargetPose& pose = (*poses)[f];
+      delta[f] = input.rig_ankles[f][side] - pose.heads[foot];
+      if (toes) {
+        const Vec& rig_ankle = input.rig_ankles[f][side];
+        const Vec& rig_toe = input.rig_toes[f][side];
+        const Vec toe = pose.heads[foot] + pose.rotations[foot] * toe_in_bone;
+        // The toe pivots once it is 2 cm or more below the ankle, the ankle
+        // once the toe is level with it or above.
+        const double w = std::clamp((rig_ankle.z() - rig_toe.z()) / kToePivotDrop, 0.0, 1.0);
+        delta[f] = (1 - w) * delta[f] + w * (rig_toe - toe);
+      }
       contact[f] = input.contacts[f][side];
     }
     const std::vector<Vec> corr = Corrections(delta, contact);

@@ -96,6 +96,7 @@ TargetMotion RetargetToTarget(const RigClip& clip, const std::vector<std::array<
   TargetFeetInput feet;
   feet.rig_ankles.resize(n);
   feet.rig_knee_axes.resize(n);
+  feet.rig_toes.resize(n);
   RigGlobalPose g;
   for (int f = 0; f < n; ++f) {
     ForwardKinematics(clip.skeleton, clip.poses[f], &g);
@@ -111,6 +112,7 @@ TargetMotion RetargetToTarget(const RigClip& clip, const std::vector<std::array<
     for (int side = 0; side < 2; ++side) {
       const int upleg = side == 0 ? kLeftUpLeg : kRightUpLeg;
       feet.rig_ankles[f][side] = scaling.Apply(g.joint_positions[upleg + 2]);
+      feet.rig_toes[f][side] = scaling.Apply(g.tail_positions[upleg + 2]);
       // The knee's hinge as leg_ik.h has it: -X of the thigh's frame.
       feet.rig_knee_axes[f][side] = -(g.rotations[upleg] * Vec::UnitX());
     }

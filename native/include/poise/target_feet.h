@@ -1,15 +1,19 @@
 // Re-planting a target's feet where the bake plants the rig's (issue 20).
 //
 // The target's bones turn as the rig's do, but its legs have their own
-// proportions (thigh to shin, hip width, ankle height), so its ankles do not
-// land exactly where the scaled rig's do and can slide while the rig's foot
-// stands. Over each contact of the bake (the contacts its F-curves show) the
-// target's ankle is moved onto the scaled rig ankle horizontally, and
-// vertically follows it offset by the mean height difference over that
-// contact (the target's feet keep their own ankle height): it stands still
-// where the rig's ankle does, on the rig's footprints. Between contacts the
-// offset goes linearly from the one contact's last value to the next one's
-// first, so the leg never jumps.
+// proportions (thigh to shin, hip width, ankle height, foot length), so its
+// feet do not land exactly where the scaled rig's do and can slide while the
+// rig's foot stands. Over each contact of the bake (the contacts its F-curves
+// show) the target's foot is moved so that its pivot lands on the scaled
+// rig's horizontally: the toe tip while the rig's toe tip is well below its
+// ankle (a flat foot, a heel off the floor: the point the foot turns about,
+// and the one the gait measure watches), the ankle while the toes are raised
+// (a heel strike), blended in between. Vertically it follows the rig's,
+// offset by the mean height difference over that contact (the target's feet
+// keep their own ankle height). So it stands still where the rig's foot
+// does, on the rig's footprints. Between contacts the offset goes linearly
+// from the one contact's last value to the next one's first, so the leg
+// never jumps.
 // The ankle is moved by two-bone IK of the thigh and shin bones about the
 // knee's hinge (the plane of hip, knee and ankle; the rig's knee axis when
 // the leg is nearly straight), keeping every foot bone's world rotation.
@@ -29,6 +33,9 @@ struct TargetFeetInput {
   // Per frame and foot (0 left, 1 right): the rig's ankle after
   // TargetScaling::Apply, and the rig's knee hinge axis (world).
   std::vector<std::array<Eigen::Vector3d, 2>> rig_ankles;
+  // The rig's toe tips (its feet's end points) after TargetScaling::Apply;
+  // empty: the ankle is the pivot throughout.
+  std::vector<std::array<Eigen::Vector3d, 2>> rig_toes;
   std::vector<std::array<Eigen::Vector3d, 2>> rig_knee_axes;
   std::vector<std::array<bool, 2>> contacts;
 };
