@@ -247,13 +247,14 @@ class BakeJob:
             if progress is not None:
                 progress(done, total)
             return not (self._cancel or (cancelled is not None and cancelled()))
+        native_module = _native()
         try:
-            self.result = _native().generate(
+            self.result = native_module.generate(
                 self.model, self.com30, self.seed_root, self.seed_rot, progress=callback,
                 foot_locking=self.foot_locking, headings=self.headings)
+        except native_module.GenerationCancelled as e:
+            raise BakeCancelled("Bake cancelled; the scene is unchanged") from e
         except RuntimeError as e:
-            if str(e) == "cancelled":
-                raise BakeCancelled("Bake cancelled; the scene is unchanged") from e
             raise PoiseError("Generation failed: %s" % e) from e
         except ValueError as e:
             raise PoiseError("Generation failed: %s" % e) from e

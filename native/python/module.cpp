@@ -417,6 +417,9 @@ PYBIND11_MODULE(_poise, m) {
     }
   });
 
+  // A cancelled generation (the progress callback returned False).
+  py::register_exception<GenerationCancelled>(m, "GenerationCancelled", PyExc_RuntimeError);
+
   m.def(
       "rig_joint_names", [] { return PerJoint<std::string>(RigJointName); },
       "The 15 joint names in rig order (also the Blender bone names).");
@@ -464,7 +467,8 @@ PYBIND11_MODULE(_poise, m) {
         "com: (N, 3). seed_root (M, 3) and seed_rotations (M, 15, 4): the starting history\n"
         "(default: standing under com[0]). headings (N,): the facing, radians about Z, 0\n"
         "facing -Y (default: the direction of travel). progress(done, total) -> False\n"
-        "cancels (RuntimeError('cancelled')). Returns dict(root (N, 3), rotations\n"
+        "cancels (raises _poise.GenerationCancelled, a RuntimeError). Returns dict(root (N, 3), "
+        "rotations\n"
         "(N, 15, 4), contacts (N, 2) bool, gait (dict of the gait measures and the path's\n"
         "moving_speed_m_s),\n"
         "clamped_com_frames, non_finite_frames).");

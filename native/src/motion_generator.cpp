@@ -237,7 +237,7 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
     out.poses.push_back(low_frequency ? generator.prediction() : generator.pose());
     if (keep_contacts) contacts.push_back(generator.contacts());
     if (progress && (f % 50 == 0 || f + 1 == total) && !progress(f + 1, total)) {
-      throw std::runtime_error("cancelled");
+      throw GenerationCancelled();
     }
   }
   if (out_stats) {

@@ -59,5 +59,23 @@ TEST(MotionGeneratorStep, PredictsFromTheWindowAdvancesThePhaseAndHoldsTheCom) {
   EXPECT_THROW(generator.Step(control, -1), std::out_of_range);
 }
 
+// A progress callback that returns false stops generation with its own
+// exception type (the add-on tells a cancel from a failure by it), after the
+// frames asked for so far and no further.
+TEST(GenerateMotion, AProgressCallbackReturningFalseThrowsGenerationCancelled) {
+  const auto model = Model::Load(POISE_SHIPPED_MODEL);
+  std::vector<Eigen::Vector3d> path(400, Eigen::Vector3d(0, 0, 0.95));
+  for (size_t f = 0; f < path.size(); ++f) path[f].y() = -1.2 * f / 30.0;
+  int last_done = 0;
+  const auto stop_at_100 = [&](int done, int) {
+    last_done = done;
+    return done < 100;
+  };
+  EXPECT_THROW(GenerateMotion(model, path, {}, {}, stop_at_100), GenerationCancelled);
+  EXPECT_GE(last_done, 100);
+  EXPECT_LT(last_done, 160);
+  EXPECT_NO_THROW(GenerateMotion(model, path, {}, {}, [](int, int) { return true; }));
+}
+
 }  // namespace
 }  // namespace poise

@@ -24,6 +24,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "poise/com_constraint.h"
@@ -213,11 +214,18 @@ class MotionGenerator {
   FootLock foot_lock_;
 };
 
+// Thrown when a progress callback returns false: the caller asked to stop
+// (a user's Esc). Nothing was generated that the caller may use.
+class GenerationCancelled : public std::runtime_error {
+ public:
+  GenerationCancelled() : std::runtime_error("generation cancelled") {}
+};
+
 // Generates one pose per COM sample. `seed` (may be empty) is the starting
 // history; without it the motion starts standing under com_path[0]. Applies
 // GeneratorOptions::smoothing_frames and foot_planting.
 // `progress(done, total)` is called now and then; returning false cancels
-// (the function then throws std::runtime_error("cancelled")).
+// (the function then throws GenerationCancelled).
 std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
                                     const std::vector<Eigen::Vector3d>& com_path,
                                     const std::vector<RigPose>& seed,
