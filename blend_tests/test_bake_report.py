@@ -33,9 +33,35 @@ def gait(**fields):
     return out
 
 
+def check_reference_is_the_bars():
+    """The panel's captured steps per metre come from the core's gait
+    reference (the gait bars' code): checked against the JSON interpolated
+    here, linearly between bins, held 0.3 m/s past the last, then none."""
+    import json
+    from poise import core, quality
+    reference = core.gait_reference()
+    support.check(reference is not None, "the gait reference is missing")
+    with open(os.path.join(support.REPO, "native", "paths", "gait_reference.json")) as f:
+        bins = json.load(f)["steps_per_m"]
+    speeds = [b["speed_m_s"] for b in bins]
+    steps = [b["steps_per_m"] for b in bins]
+    for speed in (0.05, 0.5, 1.0, 1.25, 1.6, speeds[-1] + 0.2):
+        want = float(np.interp(speed, speeds, steps))
+        got = reference.steps_per_metre_at(speed)
+        support.check(got is not None and abs(got - want) < 1e-9,
+                      "steps per metre at %.2f m/s: %r, the JSON says %.4f" % (speed, got, want))
+    support.check(reference.steps_per_metre_at(speeds[-1] + 0.4) is None,
+                  "a reference past the captured speeds")
+    lines = quality.gait_report(gait(moving_speed_m_s=1.25), reference)
+    want = "Steps/m 2.4 (mocap %.1f)" % np.interp(1.25, speeds, steps)
+    support.check(want in lines, "the report says %s, not %r" % (lines, want))
+    support.check(reference.skating_cm_s.get("walk") is not None, "no captured walk skating")
+
+
 def check_report_lines():
-    from poise import quality
-    reference = {"skating_cm_s": {"walk": 16.0}}
+    from poise import core, quality
+    reference = core._native().GaitReference()
+    reference.skating_cm_s = {"walk": 16.0}
     walk = quality.gait_report(gait(both_feet_up_moving_fraction=0.02), reference)
     support.check("Skate 17 cm/s (mocap 16)" in walk and "Both feet up: 2% moving" in walk,
                   "a walk's report: %s" % walk)
@@ -141,6 +167,7 @@ def main():
     support.enable_addon(args)
     support.require_native(args)
     check_report_lines()
+    check_reference_is_the_bars()
     check_panel_texts()
     support.require_model(args)
     check_status_text(args)

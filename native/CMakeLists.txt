@@ -42,6 +42,7 @@ add_library(poise_core STATIC
   src/target_retarget.cpp
   src/target_feet.cpp
   src/target_bvh.cpp
+  src/gait_reference.cpp
 )
 target_include_directories(poise_core PUBLIC include PRIVATE src)
 target_link_libraries(poise_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

@@ -43,15 +43,12 @@ def default_model_path():
 
 def gait_reference():
     """The captured gait reference (native/paths/gait_reference.json, also in
-    the zip): {"skating_cm_s": {kind: cm/s}, "steps_per_m": [{speed_m_s,
-    steps_per_m}, ...]}, or None when it is missing."""
-    import json
-
+    the zip) as a _poise.GaitReference, the code `poise eval`'s gait bars
+    use; None when it is missing."""
     for path in (os.path.join(native.PACKAGE_DIR, REFERENCE_NAME),
                  os.path.join(native.REPO_DIR, "native", "paths", REFERENCE_NAME)):
         if os.path.exists(path):
-            with open(path) as f:
-                return json.load(f)
+            return _native().GaitReference.load(path)
     return None
 
 

@@ -33,15 +33,6 @@ def com_error_cm(com, target):
     return float(d.mean() * 100.0), float(d.max() * 100.0)
 
 
-def steps_reference(reference, speed):
-    """Captured steps per metre at `speed` (None beyond the captured speeds)."""
-    bins = (reference or {}).get("steps_per_m", [])
-    if not bins or speed > bins[-1]["speed_m_s"] + 0.3:
-        return None
-    return float(np.interp(speed, [b["speed_m_s"] for b in bins],
-                           [b["steps_per_m"] for b in bins]))
-
-
 def _number(value, fmt):
     """`value` formatted, "-" when it is missing; never "-0.0" (a rounded
     zero has no sign)."""
@@ -66,9 +57,10 @@ def _floating(gait):
 def gait_report(gait, reference):
     """Short lines for the panel and the operator's report; `gait` is the
     dict `_poise.generate` returns (gait_metrics.h, and the path's moving
-    speed, gait_evaluation.h MovingSpeed). Each fits the sidebar
-    (panels.LABEL_CHARS)."""
-    walk = ((reference or {}).get("skating_cm_s") or {}).get("walk")
+    speed, gait_evaluation.h MovingSpeed); `reference` the captured one, a
+    _poise.GaitReference (the code of the gait bars), or None. Each line fits
+    the sidebar (panels.LABEL_CHARS)."""
+    walk = reference.skating_cm_s.get("walk") if reference is not None else None
     speed = gait["moving_speed_m_s"]
     lines = []
     moving = gait.get("moving_frames", 0)
@@ -85,7 +77,7 @@ def gait_report(gait, reference):
         lines.append("Both feet up: %s%% moving" % _number(100.0 * up, "%.0f"))
     if speed > 0:
         steps = "Steps/m %s" % _number(gait["steps_per_m"], "%.1f")
-        ref = steps_reference(reference, speed)
+        ref = reference.steps_per_metre_at(speed) if reference is not None else None
         if ref is not None:
             steps += " (mocap %.1f)" % ref
         lines.append(steps)

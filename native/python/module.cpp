@@ -27,6 +27,7 @@
 #include "poise/clip_ops.h"
 #include "poise/com_constraint.h"
 #include "poise/gait_metrics.h"
+#include "poise/gait_reference.h"
 #include "poise/joint_map.h"
 #include "poise/kinematics.h"
 #include "poise/model.h"
@@ -577,6 +578,32 @@ PYBIND11_MODULE(_poise, m) {
         "(joints (N, 15, 3), tails (N, 15, 3)): world positions of every joint and tail.");
 
   DefineTargetFunctions(m);
+
+  // The captured gait reference: the same code the gait bars of `poise eval`
+  // use, so the panel's "(mocap ...)" figures are theirs.
+  py::class_<GaitReference>(m, "GaitReference",
+                            "What captured motion measures (gait_reference.h): skating_cm_s "
+                            "{kind: cm/s} and steps per metre by speed.")
+      .def(py::init<>())
+      .def_static("load", &LoadGaitReference, py::arg("path"),
+                  "Reads native/paths/gait_reference.json (RuntimeError naming the file).")
+      .def_readwrite("skating_cm_s", &GaitReference::skating_cm_s)
+      .def(
+          "steps_per_metre_at",
+          [](const GaitReference& r, double speed) -> py::object {
+            const double steps = r.StepsPerMetreAt(speed);
+            return std::isfinite(steps) ? py::cast(steps) : py::none();
+          },
+          py::arg("speed"),
+          "Captured steps per metre at `speed` (m/s), linear between bins and held up to "
+          "0.3 m/s beyond them; None where the capture has nothing that fast.")
+      .def(
+          "set_steps",
+          [](GaitReference& r, const std::vector<std::pair<double, double>>& bins) {
+            r.steps.clear();
+            for (const auto& [speed, steps] : bins) r.steps.push_back({speed, steps, 0});
+          },
+          py::arg("bins"), "Sets the steps-per-metre bins [(speed m/s, steps/m)], increasing.");
 
   py::dict info;
   info["python"] = std::to_string(PY_MAJOR_VERSION) + "." + std::to_string(PY_MINOR_VERSION);

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "poise/gait_metrics.h"
+#include "poise/gait_reference.h"
 #include "poise/keyed_path.h"
 #include "poise/model.h"
 #include "poise/motion_generator.h"
@@ -32,42 +33,8 @@ namespace poise {
 // manifest category.
 std::string GaitKindOf(const std::string& category);
 
-struct GaitReference {
-  std::map<std::string, double> skating_cm_s;  // kind -> median over captured clips
-  std::map<std::string, int> clips;            // kind -> clips measured
-  struct SpeedBin {
-    double speed_m_s = 0;    // bin centre
-    double steps_per_m = 0;  // median over steady 3 s windows
-    int windows = 0;
-  };
-  std::vector<SpeedBin> steps;  // increasing speed
-  // Steps per metre at `speed` (linear between bins, held up to 0.3 m/s
-  // beyond them); NaN where the capture has no steady motion that fast.
-  double StepsPerMetreAt(double speed) const;
-
-  // The same measured per speed for the envelope (envelope.h): steady
-  // windows of walking (walk kinds) and of running (run clips, and the
-  // basketball plays' windows faster than kRunFrom), each with the median
-  // steps per metre and the median skating of its windows. Empty in a
-  // reference written before they existed.
-  struct GaitBin {
-    double speed_m_s = 0;
-    double steps_per_m = 0;
-    double skating_cm_s = 0;
-    int windows = 0;
-  };
-  std::vector<GaitBin> walk_bins, run_bins;  // increasing speed
-  static constexpr double kRunFrom = 2.0;    // m/s
-  // Interpolated linearly between bins; NaN more than `reach` m/s outside
-  // them (no captured motion that slow or fast).
-  static double StepsAt(const std::vector<GaitBin>& bins, double speed, double reach = 0.3);
-  static double SkatingAt(const std::vector<GaitBin>& bins, double speed, double reach = 0.3);
-};
-
 GaitReference BuildGaitReference(const std::vector<std::string>& files,
                                  const std::function<void(const std::string&)>& log = {});
-void SaveGaitReference(const GaitReference& reference, const std::string& path);
-GaitReference LoadGaitReference(const std::string& path);  // throws, naming the file
 
 struct GaitCheck {
   std::string name;
