@@ -50,6 +50,10 @@ foreach(_series IN LISTS POISE_BPY_SERIES)
     add_test(NAME bpy${_series}_target_rigify
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bpy.sh ${_venv} ${_home}/target_rigify
               ${CMAKE_CURRENT_SOURCE_DIR}/test_target_rigify.py -- ${_args})
+    # One skeleton of every family in ../shared/mocap (io_anim_bvh's import).
+    add_test(NAME bpy${_series}_target_corpus
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bpy.sh ${_venv} ${_home}/target_corpus
+              ${CMAKE_CURRENT_SOURCE_DIR}/test_target_corpus.py -- ${_args})
   endif()
   # The 10,000-frame bake bench (docs/results.md), timed in this version.
   add_test(NAME bpy${_series}_bench
@@ -62,7 +66,8 @@ foreach(_series IN LISTS POISE_BPY_SERIES)
   set_tests_properties(bpy${_series}_fails_on_purpose PROPERTIES WILL_FAIL TRUE)
   set_property(TEST bpy${_series}_bench bpy${_series}_fails_on_purpose
                APPEND PROPERTY LABELS bpy bpy-${_series})
-  foreach(_test IN LISTS _bpy_tests ITEMS install_extension target_rigify)
+  foreach(_test IN LISTS _bpy_tests ITEMS install_extension target_rigify
+                                       target_corpus)
     if(TEST bpy${_series}_${_test})
       set_tests_properties(bpy${_series}_${_test} PROPERTIES
                            LABELS "blend;bpy;bpy-${_series}" TIMEOUT 300
@@ -109,6 +114,9 @@ poise_blend_test(blend_target_presets test_target_presets.py)
 # its FK controls, IK snapped and not (joint and COM bounds at Rigify's
 # anatomy: test_target_rigify.py says why).
 poise_blend_test(blend_target_rigify test_target_rigify.py)
+# One skeleton of every family in ../shared/mocap, imported with Blender's
+# io_anim_bvh, as a target (skipped without ../shared/mocap).
+poise_blend_test(blend_target_corpus test_target_corpus.py)
 poise_blend_test(blend_capture_to_rig test_capture_to_rig.py)
 poise_blend_test(blend_continue_bake test_continue_bake.py)
 poise_blend_test(blend_bake_report test_bake_report.py)
