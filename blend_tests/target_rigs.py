@@ -1,7 +1,8 @@
 """Armatures the target tests build from bone heads, tails and rolls written
 here (issue 20): a Mixamo-named skeleton in A-pose, an Unreal-mannequin-named
 one with its rolls and a root bone, facing +Y, and one with a 4-bone spine and
-no clavicles, in Euler rotation modes with a locked channel.
+no clavicles, in Euler rotation modes with a locked channel; and
+generate_rigify(), Rigify's human rig (Blender's bundled add-on), generated.
 
 Each is laid out on the Poise rig's own rest (the model's body, a T-pose
 facing -Y) scaled by a factor, with the bones real rigs add in between
@@ -15,6 +16,8 @@ import math
 import bpy
 import numpy as np
 from mathutils import Matrix, Vector
+
+from poise_test_support import check
 
 
 def rig_rest(rig):
@@ -205,3 +208,23 @@ def four_bone_spine(context, rig, scale=1.1, location=(0.0, 2.0, 0.0), knee_drop
     obj.keyframe_insert("location", frame=1)
     obj.keyframe_insert("location", frame=2)
     return obj
+
+
+def generate_rigify(context, location=(1.5, 0.0, 0.0)):
+    """Rigify's human metarig, generated; the metarig removed. Returns the
+    generated rig."""
+    import addon_utils
+    addon_utils.enable("rigify", default_set=True)
+    check(hasattr(bpy.ops.pose, "rigify_generate"),
+          "Blender's bundled Rigify add-on could not be enabled")
+    before = set(bpy.data.objects)
+    bpy.ops.object.armature_human_metarig_add()
+    meta = context.view_layer.objects.active
+    meta.location = location
+    bpy.ops.pose.rigify_generate()
+    made = [o for o in bpy.data.objects if o not in before and o.type == 'ARMATURE'
+            and o != meta]
+    check(len(made) == 1, "Rigify generated %d armatures" % len(made))
+    bpy.data.objects.remove(meta)
+    bpy.ops.object.mode_set(mode='OBJECT') if context.mode != 'OBJECT' else None
+    return made[0]

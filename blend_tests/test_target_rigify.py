@@ -31,6 +31,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 import poise_test_support as support  # noqa: E402
+from target_rigs import generate_rigify  # noqa: E402
 
 sys.path.insert(0, os.path.join(support.REPO, "scripts"))
 import demo_scene  # noqa: E402
@@ -48,26 +49,6 @@ def extra_args(parser):
     parser.set_defaults(joints_cm=4.0, com_cm=6.0)
     parser.add_argument("--only", default="", help="def, fk_snap or fk_free: that bake only")
     parser.add_argument("--snap-cm", type=float, default=1.0)
-
-
-def generate_rigify(context, location=(1.5, 0.0, 0.0)):
-    """Rigify's human metarig, generated; the metarig removed. Returns the
-    generated rig."""
-    import addon_utils
-    addon_utils.enable("rigify", default_set=True)
-    support.check(hasattr(bpy.ops.pose, "rigify_generate"),
-                  "Blender's bundled Rigify add-on could not be enabled")
-    before = set(bpy.data.objects)
-    bpy.ops.object.armature_human_metarig_add()
-    meta = context.view_layer.objects.active
-    meta.location = location
-    bpy.ops.pose.rigify_generate()
-    made = [o for o in bpy.data.objects if o not in before and o.type == 'ARMATURE'
-            and o != meta]
-    support.check(len(made) == 1, "Rigify generated %d armatures" % len(made))
-    bpy.data.objects.remove(meta)
-    bpy.ops.object.mode_set(mode='OBJECT') if context.mode != 'OBJECT' else None
-    return made[0]
 
 
 def deform_skeleton(context, generated):
