@@ -1,7 +1,9 @@
 #include "poise/target_binding.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "poise/kinematics.h"
 #include "poise/rotation.h"
@@ -45,6 +47,43 @@ std::vector<int> BonesBetween(const TargetSkeleton& s, int below, int top) {
   std::vector<int> chain;
   for (int b = s.parents[top]; b >= 0 && b != below; b = s.parents[b]) chain.push_back(b);
   return {chain.rbegin(), chain.rend()};
+}
+
+// The clavicles (unmapped bones between the chest and an upper arm) keep
+// their reference pose relative to the chest, unless that points them more
+// than kLinkMisaligned away from the rig's upper arm at rest (a T-pose's
+// clavicles point within 20-30 degrees of it), as in BVH files whose rest is
+// not a standing pose (CMU's, every bone along X: its clavicles ran up the
+// spine and put the shoulders 23 cm too high): then each swings onto the
+// rig's upper arm direction, out to the side, and turns with the chest.
+constexpr double kLinkMisaligned = 40 * M_PI / 180;
+
+void AlignLinkBones(const TargetSkeleton& t, int torso_bone, int limb_bone, int torso_joint,
+                    const Vec& rig_limb, TargetBinding* out, std::vector<Quat>* reference,
+                    std::vector<bool>* known) {
+  const std::vector<int> chain = BonesBetween(t, torso_bone, limb_bone);
+  if (chain.empty()) return;
+  const auto reference_of = [&](int b) {
+    for (; b >= 0; b = t.parents[b]) {
+      if ((*known)[b]) return (*reference)[b];
+    }
+    return Quat::Identity();
+  };
+  for (size_t k = 0; k < chain.size(); ++k) {
+    const int c = chain[k];
+    const int next = k + 1 < chain.size() ? chain[k + 1] : limb_bone;
+    const Quat base = reference_of(t.parents[c]);
+    const Vec direction = base * (t.heads[next] - t.heads[c]);
+    if (direction.norm() < 1e-6 ||
+        std::acos(std::clamp(direction.normalized().dot(rig_limb.normalized()), -1.0, 1.0)) <=
+            kLinkMisaligned) {
+      continue;
+    }
+    const Quat align = (SwingBetween(direction, rig_limb) * base).normalized();
+    out->bones[c] = {TargetBoneKind::kMapped, torso_joint, 0.0, align};
+    (*reference)[c] = align;
+    (*known)[c] = true;
+  }
 }
 
 }  // namespace
@@ -91,6 +130,9 @@ TargetBinding BindTarget(const RigSkeleton& rig, const TargetSkeleton& target,
   };
   for (int j = 0; j < kRigJointCount; ++j) {
     const int b = bone(j);
+    if (j == kLeftArm || j == kRightArm) {
+      AlignLinkBones(target, bone(kSpine), b, kSpine, rig_dir(j), &out, &reference, &known);
+    }
     Quat align;
     if (j == kHips) {
       align = FitThree(

@@ -32,17 +32,25 @@ double RigHipsHeight(const RigSkeleton& rig) {
   return 0.5 * (rest.joint_positions[kLeftUpLeg].z() + rest.joint_positions[kRightUpLeg].z()) - low;
 }
 
-// The target's hip joints above its lowest foot point, along its own up
-// (feet to head): a reference pose need not stand along Z (a BVH whose rest
-// lies down).
-double TargetHipsHeight(const TargetSkeleton& t, const TargetMap& map) {
-  const Vec feet = 0.5 * (t.heads[map.bones[kLeftFoot]] + t.heads[map.bones[kRightFoot]]);
-  const Vec up = (t.heads[map.bones[kHead]] - feet).normalized();
+// The target's hip joints above its lowest foot point (ankle or toe tip),
+// standing as the rig's rest stands: posed by the binding with the rig's rest
+// rotations, so that a reference pose that is not standing (a BVH rest with
+// its feet along the shins, or lying down) measures its standing height.
+double TargetHipsHeight(const RigSkeleton& rig, const TargetSkeleton& t, const TargetMap& map,
+                        const TargetBinding& binding) {
+  const RigGlobalPose rest = ForwardKinematics(rig, RigPose());
+  std::vector<Eigen::Quaterniond> rotations;
+  std::vector<Vec> heads;
+  TargetWorldRotations(t, binding, rest.rotations, &rotations);
+  TargetForwardKinematics(t, map.bones[kHips], Vec::Zero(), rotations, &heads);
   double low = INFINITY;
   for (int foot : {kLeftFoot, kRightFoot}) {
-    low = std::min({low, t.heads[map.bones[foot]].dot(up), TargetEndPoint(t, map, foot).dot(up)});
+    const int b = map.bones[foot];
+    const Vec toe = heads[b] + rotations[b] * (t.rotations[b].conjugate() *
+                                               (TargetEndPoint(t, map, foot) - t.heads[b]));
+    low = std::min({low, heads[b].z(), toe.z()});
   }
-  return HipJoints(t.heads, map).dot(up) - low;
+  return HipJoints(heads, map).z() - low;
 }
 
 }  // namespace
@@ -87,7 +95,7 @@ TargetMotion RetargetToTarget(const RigClip& clip, const std::vector<std::array<
   TargetScaling& scaling = out.scaling;
   scaling.scale = target_leg / rig_leg;
   scaling.rig_hips_height = RigHipsHeight(clip.skeleton);
-  scaling.target_hips_height = TargetHipsHeight(target, map);
+  scaling.target_hips_height = TargetHipsHeight(clip.skeleton, target, map, out.binding);
   if (!clip.poses.empty()) scaling.origin = clip.poses.front().root_position.head<2>();
 
   const int hips = map.bones[kHips];

@@ -183,13 +183,25 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
     // target_binding.h, so only its heading is the rig's, and that is
     // defined while it stands) and, for the record, the ankles' distance to
     // the rig's, horizontally (the toe tips are what is planted).
-    double angle_sum = 0, angle_max = 0, heading_sum = 0, footprint_sum = 0;
+    double angle_sum = 0, angle_max = 0, heading_sum = 0, footprint_sum = 0, stance_sum = 0;
+    double shoulder_sum = 0;
     int angles = 0, headings = 0, footprints = 0;
     const auto degrees_between = [](const V& a, const V& b) {
       return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI;
     };
     for (size_t f = 0; f < poses.size(); ++f) {
       const int frame = static_cast<int>(f);
+      // The shoulders' height above the hip joints, against the rig's (at
+      // its size).
+      for (int arm : {kLeftArm, kRightArm}) {
+        const V hips = 0.5 * (at_rig_size(frame, target.map.bones[kLeftUpLeg]) +
+                              at_rig_size(frame, target.map.bones[kRightUpLeg]));
+        const V rig_hips =
+            0.5 * (rig[f].joint_positions[kLeftUpLeg] + rig[f].joint_positions[kRightUpLeg]);
+        shoulder_sum += std::abs((at_rig_size(frame, target.map.bones[arm]) - hips).z() -
+                                 (rig[f].joint_positions[arm] - rig_hips).z()) /
+                        2;
+      }
       for (int j = 0; j < kRigJointCount; ++j) {
         const V rig_direction = rig[f].tail_positions[j] - rig[f].joint_positions[j];
         const V direction = target_direction(frame, j);
@@ -201,6 +213,13 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
             const V d = at_rig_size(frame, target.map.bones[j]) - rig[f].joint_positions[j];
             footprint_sum += std::hypot(d.x(), d.y());
             ++footprints;
+            // The stance foot's lower point above the floor (target space).
+            const V ankle =
+                BvhToBlender(poses[f].positions[target.map.bones[j]]) * target.metres_per_unit;
+            const V toe = ankle + BvhToBlender(poses[f].rotations[target.map.bones[j]]) *
+                                      (TargetEndPoint(target.skeleton, target.map, j) -
+                                       target.skeleton.heads[target.map.bones[j]]);
+            stance_sum += std::min(ankle.z(), toe.z());
           }
           continue;
         }
@@ -212,6 +231,8 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
     }
     const double mean_deg = angle_sum / angles, heading_deg = heading_sum / headings;
     const double footprint_cm = 100 * footprint_sum / footprints;
+    const double stance_cm = 100 * stance_sum / footprints;
+    const double shoulder_cm = 100 * shoulder_sum / poses.size();
     const double target_skating = skating([&](int f, int foot) {
       const int j = foot ? kRightFoot : kLeftFoot;
       const int bone = target.map.bones[j];
@@ -226,6 +247,10 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
         "feet headings in contact %.2f deg, ankles %.2f cm from the rig's (the toe tips are "
         "planted); skating %.2f cm/s (the gait measure) against the rig's %.2f\n",
         name, mean_deg, angle_max, heading_deg, footprint_cm, target_skating, rig_skating);
+    std::printf(
+        "  stance feet %.2f cm above the floor; shoulders %.2f cm off the rig's height "
+        "above the hip joints\n",
+        stance_cm, shoulder_cm);
     // The legs bend to put the toes on the rig's footprints: a foot 9 cm
     // longer at the rig's size (CMU 69) turns them most (2.7 mean).
     EXPECT_LE(mean_deg, 3.0);
@@ -234,6 +259,15 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
     // and turns a little differently when rolled; a file with toe tips: 0-3.
     EXPECT_LE(heading_deg, 8.0);
     EXPECT_LE(target_skating, rig_skating + 2.0);
+    // Standing on the floor: the stance foot's lower point within the gait
+    // measure's contact height of it (measured -2.0 to 3.3 cm; 12-17 cm when
+    // the height was taken from rests whose feet run along the shins).
+    EXPECT_LE(std::abs(stance_cm), 3.5);
+    // The shoulders' height over the hips is the target's own torso (CMU's
+    // spine is long: 11.4 cm over the rig's at its size; 3.8-4.7 cm for the
+    // others); it was 23.4 cm when CMU's clavicles kept their rest along the
+    // spine.
+    EXPECT_LE(shoulder_cm, 12.0);
   }
 }
 
