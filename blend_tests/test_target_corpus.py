@@ -205,7 +205,8 @@ KNOWN = {
     "snu_basketball (22 joints)": ["feet skate"],
     "cmu_iclone CC3 (100 joints, CC_Base_Hip)": ["do not reach the floor", "mapped joints",
                                                  "COM"],
-    "cmu_iclone CC3 (101 joints, RL_BoneRoot)": ["the bake is refused"],
+    "cmu_iclone CC3 (101 joints, RL_BoneRoot)": ["do not reach the floor", "mapped joints",
+                                                 "COM"],
     "cmu_cgspeed (43 joints, lShldr/lThigh)": ["do not reach the floor", "mapped joints", "COM"],
 }
 

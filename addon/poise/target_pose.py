@@ -101,9 +101,14 @@ class ChannelPlan:
             for a in armature.ancestors(b))]
         self.pose_bones = [obj.pose.bones[name] for name in armature.names]
         hips_bone = armature.bones[hips]
-        if hips_bone.use_connect:
+        # A hips bone connected to its parent (Blender's BVH importer connects
+        # it to a root joint above it) cannot move on its own: the root bone
+        # then carries all of the travel, bob and sway included.
+        self.hips_connected = bool(hips_bone.use_connect)
+        if self.hips_connected and mode != 'ROOT_BONE':
             raise PoiseError("Hips bone '%s' of '%s' is connected to its parent and cannot "
-                             "move: map a hips bone that is not connected"
+                             "move: set Root motion to Root bone (the bone above it carries "
+                             "the travel), or map a hips bone that is not connected"
                              % (hips_bone.name, obj.name))
         for b in self.keyed:
             pb = self.pose_bones[b]
@@ -111,7 +116,8 @@ class ChannelPlan:
                 raise PoiseError("Bone '%s' of '%s' does not inherit its parent's rotation; "
                                  "Poise keys bones that do (turn on Inherit Rotation, or map "
                                  "another bone)" % (pb.name, obj.name))
-        located = [hips] + ([carrier] if mode == 'ROOT_BONE' else [])
+        located = ([] if self.hips_connected else [hips]) + \
+            ([carrier] if mode == 'ROOT_BONE' else [])
         for b in located:
             pb = self.pose_bones[b]
             if all(pb.lock_location):
@@ -265,6 +271,15 @@ def solve_keys(plan, motion, rig_matrix, headings, parents=None):
                     target_math.quat_to_matrix(rotations[:, b]), heads[:, b])
             else:  # the root bone: its reference, carried along
                 desired = to_armature @ move @ to_rig @ armature.reference[b]
+                if plan.hips_connected:
+                    # ... and moved so that the hips, hanging from it as at
+                    # rest, land where the core puts them.
+                    hips_at = (to_armature @ target_math.transform(
+                        target_math.quat_to_matrix(rotations[:, plan.hips]),
+                        heads[:, plan.hips]))[:, :3, 3]
+                    hung = (desired @ np.linalg.inv(rest[b]) @ rest[plan.hips])[:, :3, 3]
+                    desired = desired.copy()
+                    desired[:, :3, 3] += hips_at - hung
             basis = np.linalg.inv(rel) @ np.linalg.inv(parent_pose) @ desired
             path, values, components, actual_rotation = _rotation_channels(pb, basis[:, :3, :3])
             keys.add(bone_path(pb.name, path), values, components, pb.name)
