@@ -203,11 +203,9 @@ def bake_family(args, rig, empty, family, directory):
 KNOWN = {
     "cmu_subject69 (22 joints)": ["feet skate"],
     "snu_basketball (22 joints)": ["feet skate"],
-    "cmu_iclone CC3 (100 joints, CC_Base_Hip)": ["do not reach the floor", "mapped joints",
-                                                 "COM"],
-    "cmu_iclone CC3 (101 joints, RL_BoneRoot)": ["do not reach the floor", "mapped joints",
-                                                 "COM"],
-    "cmu_cgspeed (43 joints, lShldr/lThigh)": ["do not reach the floor", "mapped joints", "COM"],
+    "cmu_iclone CC3 (100 joints, CC_Base_Hip)": ["mapped joints", "COM"],
+    "cmu_iclone CC3 (101 joints, RL_BoneRoot)": ["mapped joints", "COM"],
+    "cmu_cgspeed (43 joints, lShldr/lThigh)": ["mapped joints", "COM"],
 }
 
 

@@ -61,7 +61,10 @@ std::pair<Quat, Quat> SolveTwoBones(const Vec& a, const Vec& b, const Vec& c, co
 
 // Per frame, the offset to add to the ankle: set over each contact, then
 // filled in between contacts.
-std::vector<Vec> Corrections(const std::vector<Vec>& delta, const std::vector<bool>& contact) {
+// `floor_gap[f]`: how far the target's stance foot (its lower point, ankle or
+// toe tip) is above where the rig's is (scaled), before any correction.
+std::vector<Vec> Corrections(const std::vector<Vec>& delta, const std::vector<double>& floor_gap,
+                             const std::vector<bool>& contact) {
   const int n = static_cast<int>(delta.size());
   std::vector<Vec> corr(n, Vec::Constant(NAN));
   std::vector<std::pair<int, int>> runs;
@@ -79,6 +82,16 @@ std::vector<Vec> Corrections(const std::vector<Vec>& delta, const std::vector<bo
     for (int k = f; k <= end; ++k) mean_height += delta[k].z();
     mean_height /= (end - f + 1);
     for (int k = f; k <= end; ++k) corr[k] = delta[k] - Vec(0, 0, mean_height);
+    // ... then the whole contact moved up or down so that, on average over
+    // it, the foot's lower point stands as high as the rig's (on the floor):
+    // a target whose proportions put its feet under or over the floor (CMU's
+    // 2 cm under, CC3's 3 cm over) stands on it.
+    if (!floor_gap.empty()) {
+      double lift = 0;
+      for (int k = f; k <= end; ++k) lift += -floor_gap[k] - corr[k].z();
+      lift /= (end - f + 1);
+      for (int k = f; k <= end; ++k) corr[k].z() += lift;
+    }
     runs.push_back({f, end});
     f = end + 1;
   }
@@ -107,6 +120,7 @@ TargetFeetStats ReplantTargetFeet(const TargetSkeleton& target, const TargetMap&
     const int calf = map.bones[side == 0 ? kLeftLeg : kRightLeg];
     const int foot = map.bones[side == 0 ? kLeftFoot : kRightFoot];
     std::vector<Vec> delta(n);
+    std::vector<double> floor_gap;
     std::vector<bool> contact(n);
     // The target's toe tip in the foot bone's frame.
     const int joint = side == 0 ? kLeftFoot : kRightFoot;
@@ -124,10 +138,15 @@ TargetFeetStats ReplantTargetFeet(const TargetSkeleton& target, const TargetMap&
         // once the toe is level with it or above.
         const double w = std::clamp((rig_ankle.z() - rig_toe.z()) / kToePivotDrop, 0.0, 1.0);
         delta[f] = (1 - w) * delta[f] + w * (rig_toe - toe);
+        // The rig's lower foot point above its floor, at the target's size;
+        // the target's above the floor (z = 0).
+        floor_gap.resize(n);
+        const double rig_low = std::min(rig_ankle.z(), rig_toe.z()) - input.rig_floor_z;
+        floor_gap[f] = std::min(pose.heads[foot].z(), toe.z()) - rig_low;
       }
       contact[f] = input.contacts[f][side];
     }
-    const std::vector<Vec> corr = Corrections(delta, contact);
+    const std::vector<Vec> corr = Corrections(delta, floor_gap, contact);
     if (corr.empty()) continue;
     const std::vector<LegPart> parts = LegParts(target, upleg, calf, foot);
     for (int f = 0; f < n; ++f) {

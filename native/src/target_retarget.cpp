@@ -105,6 +105,7 @@ TargetMotion RetargetToTarget(const RigClip& clip, const std::vector<std::array<
   feet.rig_ankles.resize(n);
   feet.rig_knee_axes.resize(n);
   feet.rig_toes.resize(n);
+  feet.rig_floor_z = scaling.Apply(Vec::Zero()).z();
   RigGlobalPose g;
   for (int f = 0; f < n; ++f) {
     ForwardKinematics(clip.skeleton, clip.poses[f], &g);

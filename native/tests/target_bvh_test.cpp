@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "poise/clip_ops.h"
 #include "poise/contacts.h"
 #include "poise/kinematics.h"
 #include "poise/retarget.h"
@@ -44,6 +45,7 @@ struct RigWalk {
 RigWalk Walk() {
   RigWalk walk;
   walk.clip = LoadRigClip(Fixture(kWalk)).clip;
+  PutOnFloor(&walk.clip);  // as a bake stands: its stance feet on the floor
   std::vector<RigGlobalPose> globals;
   for (const RigPose& pose : walk.clip.poses) {
     globals.push_back(ForwardKinematics(walk.clip.skeleton, pose));
@@ -251,18 +253,20 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
         "  stance feet %.2f cm above the floor; shoulders %.2f cm off the rig's height "
         "above the hip joints\n",
         stance_cm, shoulder_cm);
-    // The legs bend to put the toes on the rig's footprints: a foot 9 cm
-    // longer at the rig's size (CMU 69) turns them most (2.7 mean).
-    EXPECT_LE(mean_deg, 3.0);
-    // The worst is the file with End Sites of 0 0 0 (7.0): its toe tip is
+    // The legs bend to put the toes on the rig's footprints and the stance
+    // feet on the floor: a foot 9 cm longer at the rig's size (CMU 69) turns
+    // them most (3.8 mean; 1.2-2.7 for the others).
+    EXPECT_LE(mean_deg, 4.0);
+    // The worst is the file with End Sites of 0 0 0 (8.1): its toe tip is
     // guessed along the toe, so its foot points lower than the rig's at rest
-    // and turns a little differently when rolled; a file with toe tips: 0-3.
-    EXPECT_LE(heading_deg, 8.0);
+    // and turns a little differently when rolled; a file with toe tips: 0-3.3.
+    EXPECT_LE(heading_deg, 8.5);
     EXPECT_LE(target_skating, rig_skating + 2.0);
     // Standing on the floor: the stance foot's lower point within the gait
-    // measure's contact height of it (measured -2.0 to 3.3 cm; 12-17 cm when
-    // the height was taken from rests whose feet run along the shins).
-    EXPECT_LE(std::abs(stance_cm), 3.5);
+    // measure's contact height of it, as the rig's (measured 1.5-1.9 cm;
+    // 12-17 cm when the height was taken from rests whose feet run along the
+    // shins, -2.0 to 3.3 cm before each contact was put on the floor).
+    EXPECT_LE(std::abs(stance_cm), 2.5);
     // The shoulders' height over the hips is the target's own torso (CMU's
     // spine is long: 11.4 cm over the rig's at its size; 3.8-4.7 cm for the
     // others); it was 23.4 cm when CMU's clavicles kept their rest along the

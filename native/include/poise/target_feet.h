@@ -9,8 +9,9 @@
 // ankle (a flat foot, a heel off the floor: the point the foot turns about,
 // and the one the gait measure watches), the ankle while the toes are raised
 // (a heel strike), blended in between. Vertically it follows the rig's,
-// offset by the mean height difference over that contact (the target's feet
-// keep their own ankle height). So it stands still where the rig's foot
+// offset so that over each contact the foot's lower point (ankle or toe tip)
+// stands, on average, as high above the floor as the rig's does (scaled): on
+// the floor, whatever the target's proportions. So it stands still where the rig's foot
 // does, on the rig's footprints. Between contacts the offset goes linearly
 // from the one contact's last value to the next one's first, so the leg
 // never jumps.
@@ -36,6 +37,10 @@ struct TargetFeetInput {
   // The rig's toe tips (its feet's end points) after TargetScaling::Apply;
   // empty: the ankle is the pivot throughout.
   std::vector<std::array<Eigen::Vector3d, 2>> rig_toes;
+  // Where the rig's floor (z = 0) lands after TargetScaling::Apply: the
+  // scaling keeps the hips' height, so a target of other proportions has the
+  // rig's floor above or under its own (z = 0).
+  double rig_floor_z = 0;
   std::vector<std::array<Eigen::Vector3d, 2>> rig_knee_axes;
   std::vector<std::array<bool, 2>> contacts;
 };
