@@ -7,6 +7,7 @@ that says what to do when it cannot proceed. They change the scene only once
 everything that can fail has been done.
 """
 
+import dataclasses
 import math
 import os
 import time
@@ -210,15 +211,35 @@ class BakeCancelled(PoiseError):
     """The user cancelled a bake (Esc); the scene is unchanged."""
 
 
+@dataclasses.dataclass(eq=False)  # a job is itself: numpy fields compare by element
 class BakeJob:
     """A bake read from the scene (prepare_bake), generated (generate: no bpy,
     so it may run on another thread while Blender's UI stays responsive), then
-    written into the scene (finish_bake)."""
+    written into the scene (finish_bake). Lengths in metres, 30 fps samples
+    inside the core, scene frames outside."""
 
-    def __init__(self, **fields):
-        self.__dict__.update(fields)
-        self.done, self.result = 0, None
-        self._cancel = False
+    t0: float                # time.perf_counter() when the bake was asked for
+    armature: object         # the rig armature object baked onto
+    empty: object            # its COM empty
+    rest: object             # rig_armature.RestFrame of the armature
+    model: object            # the loaded _poise.Model
+    fps: float               # the scene's frame rate
+    start: int               # first scene frame baked
+    end: int                 # last scene frame baked
+    count: int               # scene frames baked (end - start + 1)
+    count30: int             # 30 fps samples generated (rig_math.frame_count_at)
+    matrix: object           # the armature's world matrix (4, 4)
+    path_world: object       # (count30, 3) the empty's path, world
+    com_world: object        # (count30, 3) the COM followed (eased in from a continued action)
+    com30: object            # (count30, 3) the same in armature space: the generator's world
+    headings: object         # (count30,) the facing keyed on the empty, or None: its travel
+    seed_root: object        # history to start from (Start: Current action), or None
+    seed_rot: object
+    earlier: object          # the continued action's earlier frames, or None
+    foot_locking: bool       # the foot-lock experiment
+    done: int = 0            # 30 fps samples generated so far (any thread)
+    result: dict = None      # what _poise.generate returned
+    _cancel: bool = dataclasses.field(default=False, repr=False)
 
     def cancel(self):
         """Stops generate() at its next progress step (from any thread)."""
