@@ -158,26 +158,21 @@ endif()
 # events. Needs xvfb-run (Debian package xvfb); skipped without it.
 find_program(POISE_XVFB_RUN xvfb-run)
 if(POISE_XVFB_RUN)
-  add_test(NAME blend_window_bake_esc
-    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1024x700x24"
-            ${POISE_BLENDER} --factory-startup --enable-event-simulate
-            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_bake_esc.py -- ${_args})
-  set_tests_properties(blend_window_bake_esc PROPERTIES LABELS blend TIMEOUT 300
-                       SKIP_REGULAR_EXPRESSION "SKIP: ")
-  add_test(NAME blend_window_target_undo
-    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1024x700x24"
-            ${POISE_BLENDER} --factory-startup --enable-event-simulate
-            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_target_undo.py -- ${_args})
-  set_tests_properties(blend_window_target_undo PROPERTIES LABELS blend TIMEOUT 300
-                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  # A test in a real window: Blender with simulated events on a virtual
+  # screen of `screen` (WIDTHxHEIGHTxDEPTH).
+  function(poise_window_test name script screen)
+    add_test(NAME ${name}
+      COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 ${screen}"
+              ${POISE_BLENDER} --factory-startup --enable-event-simulate
+              --python ${CMAKE_CURRENT_SOURCE_DIR}/${script} -- ${_args})
+    set_tests_properties(${name} PROPERTIES LABELS blend TIMEOUT 300
+                         SKIP_REGULAR_EXPRESSION "SKIP: ")
+  endfunction()
+  poise_window_test(blend_window_bake_esc window_bake_esc.py 1024x700x24)
+  poise_window_test(blend_window_target_undo window_target_undo.py 1024x700x24)
   # After a Bake from the panel ends, cancelled or finished, the sidebar
   # redraws by itself (the button live again without the mouse moving).
-  add_test(NAME blend_window_panel
-    COMMAND ${POISE_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
-            ${POISE_BLENDER} --factory-startup --enable-event-simulate
-            --python ${CMAKE_CURRENT_SOURCE_DIR}/window_panel.py -- ${_args})
-  set_tests_properties(blend_window_panel PROPERTIES LABELS blend TIMEOUT 300
-                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  poise_window_test(blend_window_panel window_panel.py 1280x1024x24)
   # The Bake button (modal) against exec in a window is a benchmark, not a
   # test (timings on shared machines): run it by hand,
   #   xvfb-run -a blender --factory-startup --python blend_tests/window_bench_bake.py -- \

@@ -596,14 +596,7 @@ PYBIND11_MODULE(_poise, m) {
           },
           py::arg("speed"),
           "Captured steps per metre at `speed` (m/s), linear between bins and held up to "
-          "0.3 m/s beyond them; None where the capture has nothing that fast.")
-      .def(
-          "set_steps",
-          [](GaitReference& r, const std::vector<std::pair<double, double>>& bins) {
-            r.steps.clear();
-            for (const auto& [speed, steps] : bins) r.steps.push_back({speed, steps, 0});
-          },
-          py::arg("bins"), "Sets the steps-per-metre bins [(speed m/s, steps/m)], increasing.");
+          "0.3 m/s beyond them; None where the capture has nothing that fast.");
 
   py::dict info;
   info["python"] = std::to_string(PY_MAJOR_VERSION) + "." + std::to_string(PY_MINOR_VERSION);

@@ -284,6 +284,17 @@ void CheckFinite(const RigPose& pose, int frame, const std::string& what) {
 
 }  // namespace
 
+RootPositionMode DetectRootMode(const BvhDocument& source, std::string* reason) {
+  if (source.frames.empty()) throw std::runtime_error("the clip has no frames");
+  BvhDocument doc = source;
+  DropLeadingBindPose(&doc);
+  const JointMap map = DetectJointMap(doc);
+  RetargetReport report;
+  ChooseRootMode(doc, map, ThighPlusShin(doc, map), &report);
+  if (reason) *reason = report.root_reason;
+  return report.root_mode;
+}
+
 RetargetResult Retarget(const BvhDocument& source, const RetargetOptions& options) {
   if (source.frames.empty()) throw std::runtime_error("the clip has no frames");
   BvhDocument doc = source;

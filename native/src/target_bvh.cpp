@@ -96,9 +96,7 @@ TargetBvh ReadTargetBvh(const std::string& path, const std::string& map_path,
         root.offset.norm() < 1e-9 ? "root OFFSET is zero" : "no motion to tell: absolute";
   } else {
     try {
-      const RetargetReport report = Retarget(out.document).report;
-      out.root_mode = report.root_mode;
-      out.root_reason = report.root_reason;
+      out.root_mode = DetectRootMode(out.document, &out.root_reason);
     } catch (const std::exception& e) {
       out.root_reason =
           std::string("the file's motion could not be read (") + e.what() + "): absolute";

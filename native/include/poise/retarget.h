@@ -69,6 +69,11 @@ struct RetargetResult {
 // told, degenerate skeleton) with a message naming what to do.
 RetargetResult Retarget(const BvhDocument& doc, const RetargetOptions& options = {});
 
+// How the root's position channels of `doc` read (RetargetReport::root_mode,
+// with its reason), found as Retarget finds them, without retargeting the
+// clip. Throws as Retarget does (no frames, no joint map).
+RootPositionMode DetectRootMode(const BvhDocument& doc, std::string* reason = nullptr);
+
 // Reads `path`: a rig BVH (as `poise retarget` writes) is loaded as it is,
 // anything else is retargeted. Errors name the file.
 RetargetResult LoadRigClip(const std::string& path, const RetargetOptions& options = {});
