@@ -196,9 +196,16 @@ def solve(context, job, plan):
 
 # Solving against the evaluated parents: passes at most, and when they stop
 # (the parents' poses change less than this between passes, in metres and
-# matrix entries).
+# matrix entries). Blender evaluates poses in single precision: one ulp of a
+# coordinate 2 m from the origin is 2.4e-7 m, and a chain of constraints adds
+# a few; on Rigify's FK controls the passes after the settling one differ by
+# 0.6-1.5e-6, so a tolerance of 1e-6 only stopped at the pass limit.
 EVALUATION_PASSES = 12
-EVALUATION_TOLERANCE = 1e-6
+EVALUATION_TOLERANCE = 1e-5
+# The pass that confirms the parents have settled evaluates every this many
+# frames (and the last) instead of all of them; where it finds a change, the
+# next pass is a whole one again.
+CONFIRMATION_STRIDE = 8
 
 
 def _solve_evaluated(context, plan, frames, motion, rig_matrix, headings, keys):
@@ -208,24 +215,38 @@ def _solve_evaluated(context, plan, frames, motion, rig_matrix, headings, keys):
     where Blender puts their parents, so each pass keys the target with the
     last pass's keys, reads the parents' poses Blender evaluates, and solves
     again, until those poses stop changing (a pass settles at least one more
-    level of the hierarchy). The target's action and the scene's frame are
-    restored after each pass."""
+    level of the hierarchy). Once a pass changes the parents less than the
+    tolerance over the frames it reads, the keys solved before it stand: the
+    first such check reads a sample of the frames (Rigify settles in two
+    whole passes, so its bake evaluates each frame 2 and 1/8 times), and a
+    change found there makes the next pass a whole one. The target's action
+    and the scene's frame are restored after each pass."""
     obj = plan.obj
     bones = plan.channels.evaluated
+    sample = np.unique(np.append(np.arange(0, len(frames), CONFIRMATION_STRIDE),
+                                 len(frames) - 1))
     previous = None
+    confirming = False
     for _ in range(EVALUATION_PASSES):
+        rows = sample if confirming else np.arange(len(frames))
         action = target_pose.write_action(obj, obj.name + ".poise_solving", frames, keys,
                                           plan.switches)
         try:
-            parents = _evaluated_parents(context, obj, action, frames, plan.armature, bones)
+            parents = _evaluated_parents(context, obj, action, frames[rows], plan.armature,
+                                         bones)
         finally:
             bpy.data.actions.remove(action)
+        if previous is not None:
+            change = max(np.abs(parents[b] - previous[b][rows]).max() for b in bones)
+            if change < EVALUATION_TOLERANCE:
+                break  # keys were solved against parents that have settled
+            if confirming:
+                confirming = False
+                continue  # read every frame again, with the same keys
         keys, objects = target_pose.solve_keys(plan.channels, motion, rig_matrix, headings,
                                                parents)
-        if previous is not None and max(np.abs(parents[b] - previous[b]).max()
-                                        for b in bones) < EVALUATION_TOLERANCE:
-            break
         previous = parents
+        confirming = True
     return keys, objects
 
 
