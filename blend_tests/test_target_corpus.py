@@ -40,14 +40,25 @@ INCH = 0.0254
 FLOOR_CM = 100 * 0.025
 
 # One clip per skeleton family: (family, clip, unit in metres, joints bound
-# cm (mean, about the centroid), COM bound cm (every frame), why). A bound of
-# None is the issue's figure (--joints-cm, --com-cm): no bound is set at what
-# a family measures while what it measures comes from a bug (the report of
-# the family's failure says which).
+# cm (mean, about the centroid), COM bound cm (every frame), why: the reason
+# for the two bounds). A bound of None is the issue's figure (--joints-cm,
+# --com-cm), for a family whose figures come from a bug, its failure listed
+# in KNOWN.
 WOODY = ("woody2's hips bone starts 10% of a leg length above its hip joints (the rig's 5%) "
          "and its arms are 8% shorter and its torso 4% shorter than the rig's: joints 2.8 cm "
          "(Head the worst, 7.3), the COM 3.2 cm below the path (0.8 beside it)")
-BUG = "not set: see the family's failure"
+CMU22 = ("its torso is a third longer than the rig's at the same leg length (the shoulders 60 "
+         "cm above the hip joints, the rig's 46) and its hips bone sits at the hip joints (the "
+         "rig's 4 cm above them): joints 7.0-7.1 cm (Hips 10.6, the arms 5-10), the COM "
+         "8.5-8.6 cm")
+CC3 = ("its chest bone (CC_Base_Spine02, mapped to Spine) starts 23 cm below the rig's Spine "
+       "joint at the same leg length (the rig's sits where the neck and arms branch): Spine "
+       "23.8 cm, hands 7.2, feet 5.5-5.8, joints 5.6 cm; the COM 9.2 cm (Spine's segment is "
+       "the heaviest)")
+CGSPEED = ("its chest bone (chest, mapped to Spine) starts 19 cm below the rig's Spine joint, "
+           "its thighs are shorter than its shins (37 and 45 cm; the rig's 42 and 40) and its "
+           "shoulders narrower: Spine 19.3 cm, knees 7.0-7.3, ankles 9.2-9.5, arms 7.6-8.2, "
+           "joints 7.7 cm, the COM 6.3 cm")
 FAMILIES = [
     ("snu_woody2 physics2 (20 joints)", "snu_woody2/physics2/wd2_WalkHandWav01.bvh", 0.01,
      3.0, 4.0, WOODY),
@@ -56,13 +67,12 @@ FAMILIES = [
     ("snu_woody2 videomotion (26 joints, inches)",
      "snu_woody2/videomotion/wd2_start_135d_left_37.bvh", INCH, 3.0, 4.0, WOODY),
     ("snu_tennis (20 joints)", "snu_tennis/tennis_KangTennisF19.bvh", 0.01, 3.0, 4.0, WOODY),
-    ("cmu_subject69 (22 joints)", "cmu_subject69/69_02_1.bvh", 0.01, None, None, BUG),
-    ("snu_basketball (22 joints)", "snu_basketball/s_003_6_1.bvh", 0.01, None, None, BUG),
-    ("cmu_iclone CC3 (100 joints, CC_Base_Hip)", "cmu_iclone/006_09.bvh", 0.01,
-     None, None, BUG),
-    ("cmu_iclone CC3 (101 joints, RL_BoneRoot)", "cmu_iclone/002_03.bvh", 0.01,
-     None, None, BUG),
-    ("cmu_cgspeed (43 joints, lShldr/lThigh)", "cmu_cgspeed/09_03.bvh", 0.01, None, None, BUG),
+    ("cmu_subject69 (22 joints)", "cmu_subject69/69_02_1.bvh", 0.01, 7.5, 9.0, CMU22),
+    ("snu_basketball (22 joints)", "snu_basketball/s_003_6_1.bvh", 0.01, 7.5, 9.0, CMU22),
+    ("cmu_iclone CC3 (100 joints, CC_Base_Hip)", "cmu_iclone/006_09.bvh", 0.01, 6.0, 9.5, CC3),
+    ("cmu_iclone CC3 (101 joints, RL_BoneRoot)", "cmu_iclone/002_03.bvh", 0.01, 6.0, 9.5, CC3),
+    ("cmu_cgspeed (43 joints, lShldr/lThigh)", "cmu_cgspeed/09_03.bvh", 0.01, 8.0, 6.5,
+     CGSPEED),
 ]
 
 
@@ -201,11 +211,8 @@ def bake_family(args, rig, empty, family, directory):
 # failure that matches none fails the test. When a fix makes a family pass a
 # check, the test fails until the fragment is taken out of this list.
 KNOWN = {
-    "cmu_subject69 (22 joints)": ["feet skate"],
-    "snu_basketball (22 joints)": ["feet skate"],
-    "cmu_iclone CC3 (100 joints, CC_Base_Hip)": ["mapped joints", "COM"],
-    "cmu_iclone CC3 (101 joints, RL_BoneRoot)": ["mapped joints", "COM"],
-    "cmu_cgspeed (43 joints, lShldr/lThigh)": ["mapped joints", "COM"],
+    # (none today: the CMU 22-joint families' skating, 13.5 cm/s against the
+    # rig's 5.9, was fixed by the feet's swing near the floor, target_feet.h)
 }
 
 

@@ -16,6 +16,9 @@ constexpr double kNoCorrection = 1e-4;
 constexpr double kCountedCorrection = 1e-3;
 // How far below the ankle the rig's toe tip must be for it to be the pivot.
 constexpr double kToePivotDrop = 0.02;
+// A swinging foot whose lower point is within this of the floor, or twice
+// this fading out, is near it (the gait measure's contact height).
+constexpr double kNearFloor = 0.025;
 
 enum LegPart : unsigned char { kNotLeg, kThigh, kShin, kFoot };
 
@@ -120,7 +123,7 @@ TargetFeetStats ReplantTargetFeet(const TargetSkeleton& target, const TargetMap&
     const int calf = map.bones[side == 0 ? kLeftLeg : kRightLeg];
     const int foot = map.bones[side == 0 ? kLeftFoot : kRightFoot];
     std::vector<Vec> delta(n);
-    std::vector<double> floor_gap;
+    std::vector<double> floor_gap, rig_low;
     std::vector<bool> contact(n);
     // The target's toe tip in the foot bone's frame.
     const int joint = side == 0 ? kLeftFoot : kRightFoot;
@@ -141,13 +144,32 @@ TargetFeetStats ReplantTargetFeet(const TargetSkeleton& target, const TargetMap&
         // The rig's lower foot point above its floor, at the target's size;
         // the target's above the floor (z = 0).
         floor_gap.resize(n);
-        const double rig_low = std::min(rig_ankle.z(), rig_toe.z()) - input.rig_floor_z;
-        floor_gap[f] = std::min(pose.heads[foot].z(), toe.z()) - rig_low;
+        rig_low.resize(n);
+        rig_low[f] = std::min(rig_ankle.z(), rig_toe.z()) - input.rig_floor_z;
+        floor_gap[f] = std::min(pose.heads[foot].z(), toe.z()) - rig_low[f];
       }
       contact[f] = input.contacts[f][side];
     }
-    const std::vector<Vec> corr = Corrections(delta, floor_gap, contact);
+    std::vector<Vec> corr = Corrections(delta, floor_gap, contact);
     if (corr.empty()) continue;
+    // Between contacts the foot swings as the rig's does, but a foot longer
+    // or an ankle higher than the rig's (at the rig's size) reaches lower:
+    // CMU's toes dipped 2 cm under the rig's before each heel strike, brushing
+    // the floor. So a swinging foot's lower point is lifted to the rig's
+    // where it would pass under it.
+    // Near the floor (landing, lifting off) a swinging foot's pivot follows
+    // the rig's horizontally as over a contact, fully once the rig's lower
+    // point is within kNearFloor of its floor: between two contacts the
+    // offset is interpolated, and a foot turning otherwise than at either
+    // end (a longer foot at another pitch) would land or brush the floor
+    // centimetres from where the rig's does, sliding into place.
+    for (int f = 0; f < n && !floor_gap.empty(); ++f) {
+      if (contact[f]) continue;
+      const double near = std::clamp(2.0 - rig_low[f] / kNearFloor, 0.0, 1.0);
+      corr[f].head<2>() = (1 - near) * corr[f].head<2>() + near * delta[f].head<2>();
+      const double gap = floor_gap[f] + corr[f].z();
+      if (gap < 0) corr[f].z() -= gap;
+    }
     const std::vector<LegPart> parts = LegParts(target, upleg, calf, foot);
     for (int f = 0; f < n; ++f) {
       const double size = corr[f].norm();

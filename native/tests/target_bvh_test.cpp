@@ -17,6 +17,7 @@
 
 #include "poise/clip_ops.h"
 #include "poise/contacts.h"
+#include "poise/gait_metrics.h"
 #include "poise/kinematics.h"
 #include "poise/retarget.h"
 #include "poise/rotation.h"
@@ -150,6 +151,39 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
     const int j = foot ? kRightFoot : kLeftFoot;
     return FootPoints{rig[f].joint_positions[j], rig[f].tail_positions[j]};
   });
+  // The same with the gait measure's own contacts (gait_metrics.h): the lower
+  // point under kGaitContactHeight in this frame and the next, whatever the
+  // bake's contacts say; heights above the floor. What the Blender tests
+  // measure: a swinging foot that passes near the floor counts.
+  const auto gait_skating = [&](const std::function<FootPoints(int f, int foot)>& points) {
+    double sum = 0;
+    int count = 0;
+    for (int foot = 0; foot < 2; ++foot) {
+      double foot_sum = 0;
+      int foot_count = 0;
+      for (size_t f = 0; f + 1 < rig.size(); ++f) {
+        const FootPoints now = points(static_cast<int>(f), foot);
+        const FootPoints next = points(static_cast<int>(f) + 1, foot);
+        const int low = now[1].z() < now[0].z() ? 1 : 0;
+        if (std::min(now[0].z(), now[1].z()) >= kGaitContactHeight ||
+            std::min(next[0].z(), next[1].z()) >= kGaitContactHeight) {
+          continue;
+        }
+        const V step = next[low] - now[low];
+        foot_sum += std::hypot(step.x(), step.y()) * RigClip::kFps;
+        ++foot_count;
+      }
+      if (foot_count) {
+        sum += foot_sum / foot_count;
+        ++count;
+      }
+    }
+    return count ? 100 * sum / count : 0.0;
+  };
+  const double rig_gait_skating = gait_skating([&](int f, int foot) {
+    const int j = foot ? kRightFoot : kLeftFoot;
+    return FootPoints{rig[f].joint_positions[j], rig[f].tail_positions[j]};
+  });
   for (const char* name :
        {"69_01_1_60f.bvh", "wd2_WalkForwardNormal00_60f.bvh", "wd2_cross_walk_0d_01_60f.bvh",
         "002_04_120f.bvh", "69_01_1_zero_end_sites_30f.bvh"}) {
@@ -244,11 +278,29 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
                                  target.skeleton.heads[bone]);
       return FootPoints{motion.scaling.Invert(ankle), motion.scaling.Invert(toe)};
     });
+    // At the rig's size with heights scaled about the floor (a foot on the
+    // target's floor is on the rig's).
+    const double target_gait_skating = gait_skating([&](int f, int foot) {
+      const int j = foot ? kRightFoot : kLeftFoot;
+      const int bone = target.map.bones[j];
+      const V ankle = BvhToBlender(poses[f].positions[bone]) * target.metres_per_unit;
+      const V toe = ankle + BvhToBlender(poses[f].rotations[bone]) *
+                                (TargetEndPoint(target.skeleton, target.map, j) -
+                                 target.skeleton.heads[bone]);
+      const auto on_floor = [&](const V& p) {
+        V back = motion.scaling.Invert(p);
+        back.z() = p.z() / motion.scaling.scale;
+        return back;
+      };
+      return FootPoints{on_floor(ankle), on_floor(toe)};
+    });
     std::printf(
         "%s: bone directions %.2f deg from the rig's (mean of 13 joints, max %.1f), "
         "feet headings in contact %.2f deg, ankles %.2f cm from the rig's (the toe tips are "
-        "planted); skating %.2f cm/s (the gait measure) against the rig's %.2f\n",
-        name, mean_deg, angle_max, heading_deg, footprint_cm, target_skating, rig_skating);
+        "planted); skating over the contacts %.2f cm/s against the rig's %.2f, by the gait "
+        "measure's contacts %.2f against %.2f\n",
+        name, mean_deg, angle_max, heading_deg, footprint_cm, target_skating, rig_skating,
+        target_gait_skating, rig_gait_skating);
     std::printf(
         "  stance feet %.2f cm above the floor; shoulders %.2f cm off the rig's height "
         "above the hip joints\n",
@@ -262,6 +314,12 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
     // and turns a little differently when rolled; a file with toe tips: 0-3.3.
     EXPECT_LE(heading_deg, 8.5);
     EXPECT_LE(target_skating, rig_skating + 2.0);
+    // By the gait measure's contacts CMU 69's feet skated 93.2 cm/s against
+    // the rig's 66.7 (its longer feet, turned as the rig's, brushed the floor
+    // centimetres behind the rig's before each heel strike) before a swinging
+    // foot near the floor followed the rig's (target_feet.h); now 60.4-66.7.
+    // (This capture's own figure is high: only the difference is asserted.)
+    EXPECT_LE(target_gait_skating, rig_gait_skating + 2.0);
     // Standing on the floor: the stance foot's lower point within the gait
     // measure's contact height of it, as the rig's (measured 1.5-1.9 cm;
     // 12-17 cm when the height was taken from rests whose feet run along the

@@ -14,7 +14,13 @@
 // the floor, whatever the target's proportions. So it stands still where the rig's foot
 // does, on the rig's footprints. Between contacts the offset goes linearly
 // from the one contact's last value to the next one's first, so the leg
-// never jumps.
+// never jumps, and is raised where the swinging foot's lower point would
+// pass under the rig's (a foot longer than the rig's at its size reaches
+// lower as it turns): it clears the floor as the rig's does. Near the floor
+// (the rig's lower point within 2.5 cm of it, fading out by 5 cm: landing
+// and lifting off) the swinging foot's pivot follows the rig's horizontally
+// as over a contact, so it touches down on the rig's footprint instead of
+// sliding onto it.
 // The ankle is moved by two-bone IK of the thigh and shin bones about the
 // knee's hinge (the plane of hip, knee and ankle; the rig's knee axis when
 // the leg is nearly straight), keeping every foot bone's world rotation.
