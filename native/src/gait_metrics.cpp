@@ -40,6 +40,31 @@ std::vector<std::array<bool, 2>> GaitContacts(const RigClip& clip, double floor)
   return ContactsOf(Globals(clip), floor);
 }
 
+double FootSkatingCmS(const std::vector<std::array<GaitFootPoints, 2>>& feet, double floor) {
+  const size_t n = feet.size();
+  const auto low = [&](size_t f, int side) {
+    return std::min(feet[f][side][0].z(), feet[f][side][1].z()) - floor < kGaitContactHeight;
+  };
+  double skating = 0;
+  int feet_with_pairs = 0;
+  for (int side = 0; side < 2; ++side) {
+    double sum = 0;
+    int pairs = 0;
+    for (size_t f = 0; f + 1 < n; ++f) {
+      if (!low(f, side) || !low(f + 1, side)) continue;
+      // The point lowest in frame f (the toe tip when strictly lower, as
+      // LowestFootPoint), followed into f + 1.
+      const int point = feet[f][side][1].z() < feet[f][side][0].z() ? 1 : 0;
+      sum += (feet[f + 1][side][point] - feet[f][side][point]).head<2>().norm() * RigClip::kFps;
+      ++pairs;
+    }
+    if (pairs == 0) continue;
+    skating += sum / pairs;
+    ++feet_with_pairs;
+  }
+  return feet_with_pairs > 0 ? 100 * skating / feet_with_pairs : NAN;
+}
+
 GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>* com_in,
                          double floor) {
   GaitMeasures m;

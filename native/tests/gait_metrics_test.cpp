@@ -144,6 +144,35 @@ TEST(GaitMeasures, StandingStillHasNoFootMotionAndNoHeadingChange) {
   EXPECT_NEAR(MeasureGait(turning).heading_change_deg, 59, 1e-6);
 }
 
+// FootSkatingCmS, from the feet's points alone, against MeasureGait on the
+// rig: a glide, a planted walk, and the walk sliding (every pose pushed on
+// 1 cm per frame, so its stance feet skate about 30 cm/s).
+TEST(FootSkating, FromTheFeetsPointsIsMeasureGaitsSkating) {
+  RigClip sliding = StaircaseWalk(5, 0.7, 0.08, 12, 14);
+  for (int f = 0; f < sliding.frame_count(); ++f) {
+    sliding.poses[f].root_position.y() -= 0.01 * f;
+  }
+  for (const RigClip& clip : {Glide(1.2, 90), StaircaseWalk(5, 0.7, 0.08, 12, 14), sliding}) {
+    std::vector<std::array<GaitFootPoints, 2>> feet;
+    for (const RigPose& pose : clip.poses) {
+      const RigGlobalPose g = ForwardKinematics(clip.skeleton, pose);
+      feet.push_back({GaitFootPoints{g.joint_positions[kLeftFoot], g.tail_positions[kLeftFoot]},
+                      GaitFootPoints{g.joint_positions[kRightFoot], g.tail_positions[kRightFoot]}});
+    }
+    const double expected = MeasureGait(clip).skating_cm_s;
+    EXPECT_NEAR(FootSkatingCmS(feet), expected, 1e-9);
+    // Heights are taken above the floor given.
+    for (auto& frame : feet) {
+      for (auto& foot : frame) {
+        for (auto& p : foot) p.z() += 0.5;
+      }
+    }
+    EXPECT_NEAR(FootSkatingCmS(feet, 0.5), expected, 1e-9);
+  }
+  EXPECT_GT(MeasureGait(sliding).skating_cm_s, 20);
+  EXPECT_TRUE(std::isnan(FootSkatingCmS({})));
+}
+
 TEST(GaitContacts, AFootIsInContactOnlyWhenLowInThisFrameAndTheNext) {
   RigClip clip = Glide(0.0, 4);
   clip.poses[2].root_position.z() += 0.03;  // both feet 3 cm up in frame 2

@@ -151,34 +151,17 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
     const int j = foot ? kRightFoot : kLeftFoot;
     return FootPoints{rig[f].joint_positions[j], rig[f].tail_positions[j]};
   });
-  // The same with the gait measure's own contacts (gait_metrics.h): the lower
-  // point under kGaitContactHeight in this frame and the next, whatever the
-  // bake's contacts say; heights above the floor. What the Blender tests
-  // measure: a swinging foot that passes near the floor counts.
+  // The same with the gait measure's own contacts (gait_metrics.h,
+  // FootSkatingCmS): the lower point under kGaitContactHeight in this frame
+  // and the next, whatever the bake's contacts say; heights above the floor.
+  // What the Blender tests measure: a swinging foot that passes near the
+  // floor counts.
   const auto gait_skating = [&](const std::function<FootPoints(int f, int foot)>& points) {
-    double sum = 0;
-    int count = 0;
-    for (int foot = 0; foot < 2; ++foot) {
-      double foot_sum = 0;
-      int foot_count = 0;
-      for (size_t f = 0; f + 1 < rig.size(); ++f) {
-        const FootPoints now = points(static_cast<int>(f), foot);
-        const FootPoints next = points(static_cast<int>(f) + 1, foot);
-        const int low = now[1].z() < now[0].z() ? 1 : 0;
-        if (std::min(now[0].z(), now[1].z()) >= kGaitContactHeight ||
-            std::min(next[0].z(), next[1].z()) >= kGaitContactHeight) {
-          continue;
-        }
-        const V step = next[low] - now[low];
-        foot_sum += std::hypot(step.x(), step.y()) * RigClip::kFps;
-        ++foot_count;
-      }
-      if (foot_count) {
-        sum += foot_sum / foot_count;
-        ++count;
-      }
+    std::vector<std::array<GaitFootPoints, 2>> feet(rig.size());
+    for (size_t f = 0; f < rig.size(); ++f) {
+      for (int foot = 0; foot < 2; ++foot) feet[f][foot] = points(static_cast<int>(f), foot);
     }
-    return count ? 100 * sum / count : 0.0;
+    return FootSkatingCmS(feet);
   };
   const double rig_gait_skating = gait_skating([&](int f, int foot) {
     const int j = foot ? kRightFoot : kLeftFoot;

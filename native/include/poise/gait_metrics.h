@@ -21,6 +21,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -58,6 +59,15 @@ struct GaitMeasures {
 // Per frame and foot (0 left, 1 right): in contact by the definition above.
 // The last frame is in contact when it is below the height.
 std::vector<std::array<bool, 2>> GaitContacts(const RigClip& clip, double floor = 0);
+
+// One foot in one frame: {ankle, toe tip}, world, metres.
+using GaitFootPoints = std::array<Eigen::Vector3d, 2>;
+
+// The skating figure (cm/s) by the definitions above, of any skeleton's feet
+// (a target armature's, put back at the rig's size): feet[f][side], 30 fps,
+// heights above `floor`. NaN when no foot has a contact pair. For a rig
+// clip's feet it is MeasureGait's skating_cm_s.
+double FootSkatingCmS(const std::vector<std::array<GaitFootPoints, 2>>& feet, double floor = 0);
 
 // The measures of `clip`. `com` is the COM path whose travel counts (usually
 // the clip's own, CenterOfMassTrack; pass nullptr for that).

@@ -14,6 +14,8 @@
 #include "poise/gait_metrics.h"
 #include "poise/kinematics.h"
 #include "poise/motion_generator.h"
+#include "poise/target_bvh.h"
+#include "poise/target_retarget.h"
 
 namespace poise {
 namespace {
@@ -222,6 +224,86 @@ TEST(ShippedEnvelope, AStandingJumpLeavesTheFloorAndLandsPlanted) {
   const GaitMeasures m = MeasureGait(after);
   ASSERT_FALSE(std::isnan(m.skating_cm_s)) << "the feet never came back down";
   EXPECT_LE(m.skating_cm_s, 10);
+}
+
+}  // namespace
+}  // namespace poise
+
+namespace poise {
+namespace {
+
+// Baking onto other skeletons across the envelope (issue 20), not only on the
+// demo path: every skeleton family of the fixtures as a target (read as
+// `poise generate --target` reads it), each cell generated from standing
+// with the bake's own contacts (GeneratorStats::planted) and put on it. The
+// target's feet, back at the rig's size (heights about the floor), skate by
+// the gait measure at most 2 cm/s more than the rig's own, the issue's bar,
+// in every cell: slow and fast walks, keyed low, a crouching walk, a run, a
+// tight circle, a sidestep and 30 s at a walk. Prints each figure. Before a
+// swinging foot near the floor followed the rig's (target_feet.h) the CMU
+// skeleton skated 13.2 cm/s on the 30 s walk against the rig's 7.1, and 5.4
+// against 3.2 on the circle; now at most 0.02 cm/s over the rig's.
+TEST(ShippedEnvelopeOnTargets, EveryFixtureSkeletonSkatesAsTheRigInEveryCell) {
+  const std::vector<EnvelopeCell> cells = {
+      {"straight", "walk", 0.3, 0, 8},     {"straight", "walk", 0.6, 0, 8},
+      {"straight", "walk", 1.2, -0.04, 8}, {"straight", "walk", 1.7, 0, 8},
+      {"straight", "walk", 1.0, -0.25, 8}, {"straight", "run", 2.9, 0, 8},
+      {"circle_1.5m", "walk", 1.0, 0, 8},  {"sidestep", "walk", 0.8, 0, 8},
+      {"straight", "walk", 1.2, 0, 30}};
+  std::vector<TargetBvh> targets;
+  for (const char* name : {"69_01_1_60f.bvh", "wd2_WalkForwardNormal00_60f.bvh",
+                           "wd2_cross_walk_0d_01_60f.bvh", "002_04_120f.bvh"}) {
+    targets.push_back(ReadTargetBvh(std::string(POISE_FIXTURES_DIR) + "/mocap/" + name));
+  }
+  double worst_margin = -1e9;
+  for (const EnvelopeCell& cell : cells) {
+    const SampledPath path = EnvelopePath(cell, StandingHeight());
+    RigClip clip;
+    clip.skeleton = Shipped()->skeleton();
+    GeneratorStats stats;
+    clip.poses = GenerateMotion(Shipped(), path.com, path.headings, {}, {}, {}, &stats);
+    ASSERT_EQ(stats.planted.size(), clip.poses.size());
+    std::vector<std::array<GaitFootPoints, 2>> rig_feet;
+    for (const RigPose& pose : clip.poses) {
+      const RigGlobalPose g = ForwardKinematics(clip.skeleton, pose);
+      rig_feet.push_back(
+          {GaitFootPoints{g.joint_positions[kLeftFoot], g.tail_positions[kLeftFoot]},
+           GaitFootPoints{g.joint_positions[kRightFoot], g.tail_positions[kRightFoot]}});
+    }
+    const double rig = FootSkatingCmS(rig_feet);
+    std::string line = cell.Name() + ": rig " + std::to_string(rig).substr(0, 5) + " cm/s;";
+    for (const TargetBvh& target : targets) {
+      const TargetMotion motion =
+          RetargetToTarget(clip, stats.planted, target.skeleton, target.map);
+      std::vector<std::array<GaitFootPoints, 2>> feet;
+      for (const TargetPose& pose : motion.poses) {
+        std::array<GaitFootPoints, 2> frame;
+        for (int side = 0; side < 2; ++side) {
+          const int j = side ? kRightFoot : kLeftFoot;
+          const int bone = target.map.bones[j];
+          const Eigen::Vector3d ankle = pose.heads[bone];
+          const Eigen::Vector3d toe =
+              ankle +
+              pose.rotations[bone] * target.skeleton.rotations[bone].conjugate() *
+                  (TargetEndPoint(target.skeleton, target.map, j) - target.skeleton.heads[bone]);
+          for (int k = 0; k < 2; ++k) {
+            const Eigen::Vector3d& p = k ? toe : ankle;
+            frame[side][k] = motion.scaling.Invert(p);
+            frame[side][k].z() = p.z() / motion.scaling.scale;  // about the floor
+          }
+        }
+        feet.push_back(frame);
+      }
+      const double skating = FootSkatingCmS(feet);
+      line += " " + target.document.joints[0].name + "(" +
+              std::to_string(target.document.joints.size()) + ") " +
+              std::to_string(skating).substr(0, 5);
+      EXPECT_LE(skating, rig + 2.0) << cell.Name() << " on " << target.path;
+      worst_margin = std::max(worst_margin, skating - rig);
+    }
+    std::printf("%s\n", line.c_str());
+  }
+  std::printf("largest target skating over the rig's: %.2f cm/s\n", worst_margin);
 }
 
 }  // namespace
