@@ -54,6 +54,13 @@ foreach(_series IN LISTS POISE_BPY_SERIES)
     add_test(NAME bpy${_series}_target_corpus
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bpy.sh ${_venv} ${_home}/target_corpus
               ${CMAKE_CURRENT_SOURCE_DIR}/test_target_corpus.py -- ${_args})
+    # The CLI's --target bakes, loaded with io_anim_bvh.
+    if(POISE_WITH_TORCH)
+      add_test(NAME bpy${_series}_cli_target_import
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bpy.sh ${_venv} ${_home}/cli_target_import
+                ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_target_import.py -- ${_args}
+                --poise $<TARGET_FILE:poise>)
+    endif()
   endif()
   # The 10,000-frame bake bench (docs/results.md), timed in this version.
   add_test(NAME bpy${_series}_bench
@@ -117,6 +124,9 @@ poise_blend_test(blend_target_rigify test_target_rigify.py)
 # One skeleton of every family in ../shared/mocap, imported with Blender's
 # io_anim_bvh, as a target (skipped without ../shared/mocap).
 poise_blend_test(blend_target_corpus test_target_corpus.py)
+if(POISE_WITH_TORCH)
+  poise_blend_test(blend_cli_target_import test_cli_target_import.py --poise $<TARGET_FILE:poise>)
+endif()
 poise_blend_test(blend_capture_to_rig test_capture_to_rig.py)
 poise_blend_test(blend_continue_bake test_continue_bake.py)
 poise_blend_test(blend_bake_report test_bake_report.py)

@@ -122,6 +122,32 @@ def new_rig_scene(args, fps):
     return context.view_layer.objects.active
 
 
+def import_with_io_anim_bvh(path, unit):
+    """The armature object Blender's own BVH importer (io_anim_bvh) makes
+    of `path`, `unit` metres per file unit, with its action. On Blender 3.4
+    the importer opens the file with mode 'rU', which Python 3.11 refuses:
+    its module gets an `open` that drops the 'U' (nothing else changes)."""
+    import builtins
+
+    import addon_utils
+    enabled, _loaded = addon_utils.check("io_anim_bvh")
+    if not enabled:
+        addon_utils.enable("io_anim_bvh", default_set=True)
+    from io_anim_bvh import import_bvh
+
+    def open_without_u(file, mode="r", *rest, **kwargs):
+        return builtins.open(file, mode.replace("U", ""), *rest, **kwargs)
+
+    import_bvh.open = open_without_u
+    before = set(bpy.data.objects)
+    result = bpy.ops.import_anim.bvh(filepath=path, global_scale=unit)
+    check(result == {'FINISHED'}, "io_anim_bvh did not import %s: %s" % (path, result))
+    made = [o for o in bpy.data.objects if o not in before]
+    check(len(made) == 1 and made[0].type == 'ARMATURE',
+          "importing %s made %s" % (path, [o.name for o in made]))
+    return made[0]
+
+
 def check(condition, message):
     if not condition:
         raise AssertionError(message)

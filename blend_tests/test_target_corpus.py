@@ -7,9 +7,10 @@ files not a standing pose: the core handles that). The demo scene's COM path
 map detected), measured with target_measures.measure_bake.
 
 On Debian's Blender 3.4 the importer opens the file with mode 'rU', which
-Python 3.11 refuses; the test gives that module an `open` that drops the
-'U' (nothing else changes). Poise's own Import BVH is not used: it builds
-the 15-joint Poise rig from the file, not the file's own skeleton.
+Python 3.11 refuses; poise_test_support.import_with_io_anim_bvh gives
+that module an `open` that drops the 'U' (nothing else changes). Poise's
+own Import BVH is not used: it builds the 15-joint Poise rig from the
+file, not the file's own skeleton.
 
 Asserted as the issue says: no rotation flips, the feet skating at most
 --skate-margin-cm-s more than the Poise rig's, the rest pose bit-identical
@@ -19,7 +20,6 @@ real bodies have their own proportions, so the issue's 2 cm is not a
 measure of the transfer across them (FAMILIES says why, family by family).
 """
 
-import builtins
 import os
 import sys
 import tempfile
@@ -104,23 +104,7 @@ def skeleton_file(path, directory):
 def import_skeleton(context, path, unit):
     """The file's skeleton, with Blender's own importer, in its rest pose: its
     action removed and every pose bone at rest."""
-    import addon_utils
-    enabled, _loaded = addon_utils.check("io_anim_bvh")
-    if not enabled:
-        addon_utils.enable("io_anim_bvh", default_set=True)
-    from io_anim_bvh import import_bvh
-
-    def open_without_u(file, mode="r", *rest, **kwargs):
-        return builtins.open(file, mode.replace("U", ""), *rest, **kwargs)
-
-    import_bvh.open = open_without_u  # 'rU' (Blender 3.4) under Python 3.11
-    before = set(bpy.data.objects)
-    result = bpy.ops.import_anim.bvh(filepath=path, global_scale=unit)
-    support.check(result == {'FINISHED'}, "io_anim_bvh did not import %s: %s" % (path, result))
-    made = [o for o in bpy.data.objects if o not in before]
-    support.check(len(made) == 1 and made[0].type == 'ARMATURE',
-                  "importing %s made %s" % (path, [o.name for o in made]))
-    obj = made[0]
+    obj = support.import_with_io_anim_bvh(path, unit)
     action = obj.animation_data.action if obj.animation_data else None
     obj.animation_data_clear()
     if action is not None:
