@@ -66,4 +66,7 @@ if(POISE_WITH_TESTS)
     add_test(NAME pep8 COMMAND ${POISE_PYTHON} -m pycodestyle --max-line-length=100
              ${PROJECT_SOURCE_DIR}/addon ${PROJECT_SOURCE_DIR}/blend_tests ${PROJECT_SOURCE_DIR}/scripts)
   endif()
+  # poise_core's layers include only the layers they may use (native/src/*/README.md).
+  add_test(NAME layers COMMAND ${POISE_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+           ${PROJECT_SOURCE_DIR}/native)
 endif()

@@ -1,6 +1,6 @@
 """The rig as a Blender armature: building it, reading its rest, converting poses.
 
-Conventions (see native/include/poise/rig.h): at rest every rig joint frame is
+Conventions (see native/include/poise/rig/rig.h): at rest every rig joint frame is
 parallel to the world, so a bone's rest rotation Rest_j (bone.matrix_local,
 armature space) only reflects how Blender orients bones (Y along the bone).
 For a rig local rotation L_j the pose bone's quaternion is

@@ -1,7 +1,7 @@
 """The rig's tables and numpy helpers on quaternions (w, x, y, z) and time.
 
 No bpy here: these run the same in tests outside Blender. The tables mirror
-native/include/poise/rig.h (a blend test checks them against `_poise`).
+native/include/poise/rig/rig.h (a blend test checks them against `_poise`).
 """
 
 import math

@@ -1,4 +1,4 @@
-"""A target armature as the core reads it (native/include/poise/target_skeleton.h).
+"""A target armature as the core reads it (native/include/poise/target/target_skeleton.h).
 
 Bones are listed parents first. Everything is given in the space of the
 Poise rig's armature (the generator's world: metres, Z up, the floor at

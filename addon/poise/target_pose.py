@@ -1,6 +1,6 @@
 """From the core's world-space result to a target armature's keys.
 
-The core (native/include/poise/target_retarget.h) gives every target bone's
+The core (native/include/poise/target/target_retarget.h) gives every target bone's
 world rotation and head per frame, in the rig's space. Here they become what
 Blender animates, bone by bone, parents first, each against the pose its
 parent really has (after that parent's own locks):

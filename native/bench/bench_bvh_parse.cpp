@@ -19,7 +19,7 @@
 #include <system_error>
 #include <vector>
 
-#include "poise/bvh.h"
+#include "poise/io/bvh.h"
 
 namespace fs = std::filesystem;
 

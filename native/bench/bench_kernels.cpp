@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "network_kernels.h"
-#include "poise/model.h"
+#include "net/network_kernels.h"
+#include "poise/net/model.h"
 
 namespace {
 

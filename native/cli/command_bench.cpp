@@ -28,12 +28,12 @@
 
 #include "commands.h"
 #include "default_model.h"
-#include "poise/center_of_mass.h"
-#include "poise/gait_metrics.h"
-#include "poise/keyed_path.h"
-#include "poise/motion_generator.h"
-#include "poise/network_runtime.h"
-#include "poise/torch_reference.h"
+#include "poise/learn/torch_reference.h"
+#include "poise/measure/gait_metrics.h"
+#include "poise/motion/keyed_path.h"
+#include "poise/motion/motion_generator.h"
+#include "poise/net/network_runtime.h"
+#include "poise/rig/center_of_mass.h"
 
 namespace poise::cli {
 namespace {

@@ -4,14 +4,12 @@
 #include <stdexcept>
 
 #include "commands.h"
-#include "poise/center_of_mass.h"
-#include "poise/clip_ops.h"
-#include "poise/path_filter.h"
-#include "report_format.h"
-#ifdef POISE_WITH_TORCH
 #include "default_model.h"
-#include "poise/model.h"
-#endif
+#include "poise/net/model.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/clip_ops.h"
+#include "poise/rig/path_filter.h"
+#include "report_format.h"
 
 namespace poise::cli {
 
@@ -30,25 +28,21 @@ void AddComCommand(CLI::App& root, std::vector<Command>* commands) {
       ->check(CLI::ExistingFile);
   app->add_option("-o,--output", args->output, "CSV file to write")->required();
   args->source.AddTo(app);
-#ifdef POISE_WITH_TORCH
   app->add_option("--model-body", args->model_body,
                   "conform the clip to this model's body first (the skeleton `poise generate` "
                   "animates; 'default': the shipped model), so that the COM is one that body can "
                   "follow exactly");
-#endif
   commands->push_back(
       {app, [args] {
          RetargetResult result = LoadRigClip(args->input, args->source.ToRetargetOptions());
          if (!result.report.dropped_frames.empty()) {
            std::cerr << args->input << ": " << result.report.dropped_frames << "\n";
          }
-#ifdef POISE_WITH_TORCH
          if (!args->model_body.empty()) {
            const auto model =
                Model::Load(args->model_body == "default" ? DefaultModelPath() : args->model_body);
            result.clip = ConformToSkeleton(result.clip, model->skeleton());
          }
-#endif
          // Poise's floor is z = 0: the clip stands on it (its 5th-percentile
          // lowest foot point), as it does for training and in Blender.
          const double floor = FloorHeight(result.clip);

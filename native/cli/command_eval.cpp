@@ -7,12 +7,12 @@
 #include "commands.h"
 #include "default_model.h"
 #include "gait_track.h"
-#include "poise/bvh_files.h"
-#include "poise/envelope.h"
-#include "poise/evaluation.h"
-#include "poise/gait_evaluation.h"
-#include "poise/keyed_path.h"
-#include "poise/rig_bvh.h"
+#include "poise/eval/envelope.h"
+#include "poise/eval/evaluation.h"
+#include "poise/eval/gait_evaluation.h"
+#include "poise/io/bvh_files.h"
+#include "poise/io/rig_bvh.h"
+#include "poise/motion/keyed_path.h"
 
 namespace poise::cli {
 namespace {
@@ -34,24 +34,208 @@ bool IsHeldOut(const std::vector<std::string>& held_out, const std::string& file
   return false;
 }
 
+// The options of `poise eval`, all three modes.
+struct EvalArgs {
+  std::string model, paper_model, json, paths, reference, tracks;
+  std::vector<std::string> inputs, baseline_data;
+  std::vector<std::string> settings{"teacher", "autoregressive", "standing", "standing-keyed"};
+  bool held_out_only = false, ablations = false, facing = false, network_facing = false;
+  bool foot_planting = GeneratorOptions().foot_planting;
+  bool envelope = false, envelope_short = false;
+  bool footsteps = GeneratorOptions().footsteps;
+  int threads = 2;
+  std::string markdown;
+};
+
+// The generator's options every mode starts from.
+GeneratorOptions BaseOptions(const EvalArgs& args) {
+  GeneratorOptions base;
+  base.foot_planting = args.foot_planting;
+  base.footsteps = args.footsteps;
+  return base;
+}
+
+// The name a model's figures go under: its preset's.
+std::string MethodName(const Model& model) { return model.preset() == "paper" ? "paper" : "poise"; }
+
+// Writes `text` to `path`, or throws saying it cannot.
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error(path + ": cannot write");
+}
+
+// --envelope: the gait envelope from standing, judged by its bars.
+void EvaluateEnvelopeMode(const EvalArgs& args, const std::shared_ptr<const Model>& model) {
+  const GaitReference reference =
+      LoadGaitReference(args.reference.empty() ? DefaultGaitReference() : args.reference);
+  if (reference.walk_bins.empty() || reference.run_bins.empty()) {
+    throw std::runtime_error(
+        "the gait reference has no per-speed walk and run bins; rebuild it with "
+        "`poise reference ../shared/mocap -o native/paths/gait_reference.json`");
+  }
+  const std::vector<EnvelopeCell> cells = EnvelopeGrid(!args.envelope_short);
+  const GeneratorOptions base = BaseOptions(args);
+  const std::string name = MethodName(*model);
+  std::cerr << "gait envelope: " << cells.size() << " cells on " << args.threads << " threads\n";
+  std::vector<EnvelopeScore> scores =
+      EvaluateEnvelope(model, name, cells, reference, base, args.threads);
+  if (!args.paper_model.empty()) {
+    for (EnvelopeScore& s : EvaluateEnvelope(Model::Load(args.paper_model), "paper", cells,
+                                             reference, base, args.threads))
+      scores.push_back(std::move(s));
+  }
+  const std::string summary = EnvelopeSummary(scores);
+  std::cout << summary;
+  if (!args.markdown.empty()) WriteText(args.markdown, summary + "\n" + EnvelopeTable(scores));
+  if (!args.json.empty()) WriteText(args.json, EnvelopeJson(scores));
+}
+
+// --paths: the keyed path suite from standing, judged by the gait bars.
+void EvaluatePathsMode(const EvalArgs& args, const std::shared_ptr<const Model>& model) {
+  const std::string suite_path = args.paths.empty() ? DefaultPathSuite() : args.paths;
+  const std::vector<KeyedPath> suite = LoadPathSuite(suite_path);
+  const GaitReference reference =
+      LoadGaitReference(args.reference.empty() ? DefaultGaitReference() : args.reference);
+  std::vector<PathScore> scores;
+  const std::string name = MethodName(*model);
+  std::cerr << "path suite " << suite_path << ": " << suite.size() << " paths\n";
+  const GeneratorOptions base = BaseOptions(args);
+  std::vector<RigClip> clips;
+  for (const PathScore& s : EvaluatePathSuite(model, name, suite, reference, base, &clips))
+    scores.push_back(s);
+  if (!args.tracks.empty()) {
+    std::filesystem::create_directories(args.tracks);
+    for (size_t i = 0; i < suite.size(); ++i) {
+      const std::string base = args.tracks + "/" + suite[i].name;
+      WriteBvh(RigClipToBvh(clips[i], LengthUnit::kCentimetre), base + ".bvh");
+      WriteGaitTrack(clips[i], base + ".csv");
+    }
+    std::cerr << "wrote " << suite.size() << " tracks to " << args.tracks << "\n";
+  }
+  if (args.ablations) {
+    GeneratorOptions planted = base;
+    planted.foot_planting = !base.foot_planting;
+    for (const PathScore& s : EvaluatePathSuite(
+             model, name + (planted.foot_planting ? " +foot-plant" : " no foot-plant"), suite,
+             reference, planted))
+      scores.push_back(s);
+    GeneratorOptions low = base;
+    low.hold_low_frequency_com = !base.hold_low_frequency_com;
+    for (const PathScore& s : EvaluatePathSuite(
+             model, name + (low.hold_low_frequency_com ? " low-frequency COM" : " hard COM"), suite,
+             reference, low))
+      scores.push_back(s);
+  }
+  if (args.network_facing) {
+    GeneratorOptions network = base;
+    network.facing = FacingMode::kNetwork;
+    for (const PathScore& s :
+         EvaluatePathSuite(model, name + " network facing", suite, reference, network))
+      scores.push_back(s);
+  }
+  if (!args.paper_model.empty()) {
+    auto paper = Model::Load(args.paper_model);
+    for (const PathScore& s : EvaluatePathSuite(paper, "paper", suite, reference, base))
+      scores.push_back(s);
+  }
+  std::cout << PathScoreTable(scores);
+  if (!args.json.empty()) WriteText(args.json, PathScoresJson(scores));
+  int met = 0;
+  for (const PathScore& s : scores) met += s.pass();
+  std::cerr << met << " of " << scores.size() << " path runs meet every bar\n";
+}
+
+// FILES_OR_DIRS: each clip's COM generated and compared with the clip.
+void EvaluateClipsMode(const EvalArgs& args, const std::shared_ptr<const Model>& model) {
+  if (args.inputs.empty()) {
+    throw std::runtime_error("give BVH clips or folders to evaluate, or --paths");
+  }
+  const std::vector<std::string> held_out = model->validation_clips();
+  std::vector<std::unique_ptr<Method>> methods;
+  const GeneratorOptions base = BaseOptions(args);
+  methods.push_back(MakeModelMethod(model, MethodName(*model), base));
+  if (args.facing) methods.push_back(MakeModelMethod(model, "poise +facing", base, true));
+  if (args.network_facing) {
+    GeneratorOptions network = base;
+    network.facing = FacingMode::kNetwork;
+    methods.push_back(MakeModelMethod(model, "poise network facing", network));
+  }
+  if (args.ablations) {
+    // Each ablation changes one thing of what the first method runs.
+    GeneratorOptions lock = base;
+    lock.foot_locking = true;
+    methods.push_back(MakeModelMethod(model, methods[0]->name() + " +foot-lock", lock));
+    GeneratorOptions raw = base;
+    raw.com_correction = 0;
+    raw.smoothing_frames = 0;
+    raw.foot_planting = false;
+    methods.push_back(MakeModelMethod(model, methods[0]->name() + " raw network", raw));
+    GeneratorOptions unsmoothed = base;
+    unsmoothed.smoothing_frames = 0;
+    methods.push_back(MakeModelMethod(model, methods[0]->name() + " unsmoothed", unsmoothed));
+    GeneratorOptions planted = base;
+    planted.foot_planting = !base.foot_planting;
+    methods.push_back(MakeModelMethod(
+        model, methods[0]->name() + (planted.foot_planting ? " +foot-plant" : " no foot-plant"),
+        planted));
+    GeneratorOptions fed_back = base;
+    fed_back.constrain_history = true;
+    methods.push_back(
+        MakeModelMethod(model, methods[0]->name() + " constrained history", fed_back));
+  }
+  if (!args.paper_model.empty()) {
+    // The paper's network as published: no foot locking (it has no contacts),
+    // and with the same COM constraint and smoothing as Poise, so the
+    // comparison is of the networks; its raw output is measured too.
+    auto paper = Model::Load(args.paper_model);
+    methods.push_back(MakeModelMethod(paper, "paper", base));
+    GeneratorOptions raw = base;
+    raw.com_correction = 0;
+    raw.smoothing_frames = 0;
+    raw.foot_planting = false;
+    methods.push_back(MakeModelMethod(paper, "paper raw network", raw));
+  }
+  if (!args.baseline_data.empty()) {
+    std::vector<std::string> training;
+    for (const std::string& f : FindBvhFiles(args.baseline_data)) {
+      if (!IsHeldOut(held_out, f)) training.push_back(f);
+    }
+    std::cerr << "nearest-neighbour baseline over " << training.size() << " training clips\n";
+    methods.push_back(MakeNearestNeighbourMethod(training));
+  }
+  std::vector<std::string> files;
+  for (const std::string& f : FindBvhFiles(args.inputs)) {
+    if (!args.held_out_only || IsHeldOut(held_out, f)) files.push_back(f);
+  }
+  if (files.empty())
+    throw std::runtime_error(
+        "no clips to evaluate (with --held-out-only: none of the inputs is a validation "
+        "clip of the model)");
+  std::vector<ClipScore> scores;
+  for (size_t i = 0; i < files.size(); ++i) {
+    std::cerr << "[" << i + 1 << "/" << files.size() << "] " << files[i] << "\n";
+    for (const auto& method : methods) {
+      for (const std::string& name : args.settings) {
+        EvalSetting setting = EvalSetting::kTeacher;
+        for (EvalSetting s : AllEvalSettings()) {
+          if (name == EvalSettingName(s)) setting = s;
+        }
+        scores.push_back(ScoreClip(*method, files[i], setting));
+      }
+    }
+  }
+  std::cout << ScoreTables(scores);
+  if (!args.json.empty()) WriteText(args.json, ScoresJson(scores));
+}
+
 }  // namespace
 
 void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
   CLI::App* app = root.add_subcommand("eval",
                                       "Generate from each clip's COM and compare with the clip "
                                       "(teacher-forced and autoregressive)");
-  struct Args {
-    std::string model, paper_model, json, paths, reference, tracks;
-    std::vector<std::string> inputs, baseline_data;
-    std::vector<std::string> settings{"teacher", "autoregressive", "standing", "standing-keyed"};
-    bool held_out_only = false, ablations = false, facing = false, network_facing = false;
-    bool foot_planting = GeneratorOptions().foot_planting;
-    bool envelope = false, envelope_short = false;
-    bool footsteps = GeneratorOptions().footsteps;
-    int threads = 2;
-    std::string markdown;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<EvalArgs>();
   app->add_option("FILES_OR_DIRS", a->inputs, "BVH clips or folders to evaluate")
       ->check(CLI::ExistingPath);
   app->add_option("--paths", a->paths,
@@ -103,197 +287,17 @@ void AddEvalCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_flag("--ablations", a->ablations,
                 "also run the model with foot locking, without the COM constraint, without "
                 "smoothing, with foot planting and with the constrained pose fed back");
-  commands->push_back(
-      {app, [a, app] {
-         std::shared_ptr<const Model> model =
-             Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
-         if (a->envelope) {
-           const GaitReference reference =
-               LoadGaitReference(a->reference.empty() ? DefaultGaitReference() : a->reference);
-           if (reference.walk_bins.empty() || reference.run_bins.empty()) {
-             throw std::runtime_error(
-                 "the gait reference has no per-speed walk and run bins; rebuild it with "
-                 "`poise reference ../shared/mocap -o native/paths/gait_reference.json`");
-           }
-           const std::vector<EnvelopeCell> cells = EnvelopeGrid(!a->envelope_short);
-           GeneratorOptions base;
-           base.foot_planting = a->foot_planting;
-           base.footsteps = a->footsteps;
-           const std::string name = model->preset() == "paper" ? "paper" : "poise";
-           std::cerr << "gait envelope: " << cells.size() << " cells on " << a->threads
-                     << " threads\n";
-           std::vector<EnvelopeScore> scores =
-               EvaluateEnvelope(model, name, cells, reference, base, a->threads);
-           if (!a->paper_model.empty()) {
-             for (EnvelopeScore& s : EvaluateEnvelope(Model::Load(a->paper_model), "paper", cells,
-                                                      reference, base, a->threads))
-               scores.push_back(std::move(s));
-           }
-           const std::string summary = EnvelopeSummary(scores);
-           std::cout << summary;
-           if (!a->markdown.empty()) {
-             std::ofstream out(a->markdown);
-             out << summary << "\n" << EnvelopeTable(scores);
-             if (!out) throw std::runtime_error(a->markdown + ": cannot write");
-           }
-           if (!a->json.empty()) {
-             std::ofstream out(a->json);
-             out << EnvelopeJson(scores);
-             if (!out) throw std::runtime_error(a->json + ": cannot write");
-           }
-           return;
-         }
-         if (app->count("--paths") > 0) {
-           const std::string suite_path = a->paths.empty() ? DefaultPathSuite() : a->paths;
-           const std::vector<KeyedPath> suite = LoadPathSuite(suite_path);
-           const GaitReference reference =
-               LoadGaitReference(a->reference.empty() ? DefaultGaitReference() : a->reference);
-           std::vector<PathScore> scores;
-           const std::string name = model->preset() == "paper" ? "paper" : "poise";
-           std::cerr << "path suite " << suite_path << ": " << suite.size() << " paths\n";
-           GeneratorOptions base;
-           base.foot_planting = a->foot_planting;
-           base.footsteps = a->footsteps;
-           std::vector<RigClip> clips;
-           for (const PathScore& s : EvaluatePathSuite(model, name, suite, reference, base, &clips))
-             scores.push_back(s);
-           if (!a->tracks.empty()) {
-             std::filesystem::create_directories(a->tracks);
-             for (size_t i = 0; i < suite.size(); ++i) {
-               const std::string base = a->tracks + "/" + suite[i].name;
-               WriteBvh(RigClipToBvh(clips[i], LengthUnit::kCentimetre), base + ".bvh");
-               WriteGaitTrack(clips[i], base + ".csv");
-             }
-             std::cerr << "wrote " << suite.size() << " tracks to " << a->tracks << "\n";
-           }
-           if (a->ablations) {
-             GeneratorOptions planted = base;
-             planted.foot_planting = !base.foot_planting;
-             for (const PathScore& s : EvaluatePathSuite(
-                      model, name + (planted.foot_planting ? " +foot-plant" : " no foot-plant"),
-                      suite, reference, planted))
-               scores.push_back(s);
-             GeneratorOptions low = base;
-             low.hold_low_frequency_com = !base.hold_low_frequency_com;
-             for (const PathScore& s : EvaluatePathSuite(
-                      model,
-                      name + (low.hold_low_frequency_com ? " low-frequency COM" : " hard COM"),
-                      suite, reference, low))
-               scores.push_back(s);
-           }
-           if (a->network_facing) {
-             GeneratorOptions network = base;
-             network.facing = FacingMode::kNetwork;
-             for (const PathScore& s :
-                  EvaluatePathSuite(model, name + " network facing", suite, reference, network))
-               scores.push_back(s);
-           }
-           if (!a->paper_model.empty()) {
-             auto paper = Model::Load(a->paper_model);
-             for (const PathScore& s : EvaluatePathSuite(paper, "paper", suite, reference, base))
-               scores.push_back(s);
-           }
-           std::cout << PathScoreTable(scores);
-           if (!a->json.empty()) {
-             std::ofstream out(a->json);
-             out << PathScoresJson(scores);
-             if (!out) throw std::runtime_error(a->json + ": cannot write");
-           }
-           int met = 0;
-           for (const PathScore& s : scores) met += s.pass();
-           std::cerr << met << " of " << scores.size() << " path runs meet every bar\n";
-           return;
-         }
-         if (a->inputs.empty()) {
-           throw std::runtime_error("give BVH clips or folders to evaluate, or --paths");
-         }
-         const std::vector<std::string> held_out = model->validation_clips();
-         std::vector<std::unique_ptr<Method>> methods;
-         GeneratorOptions base;
-         base.foot_planting = a->foot_planting;
-         base.footsteps = a->footsteps;
-         methods.push_back(
-             MakeModelMethod(model, model->preset() == "paper" ? "paper" : "poise", base));
-         if (a->facing) methods.push_back(MakeModelMethod(model, "poise +facing", base, true));
-         if (a->network_facing) {
-           GeneratorOptions network = base;
-           network.facing = FacingMode::kNetwork;
-           methods.push_back(MakeModelMethod(model, "poise network facing", network));
-         }
-         if (a->ablations) {
-           // Each ablation changes one thing of what the first method runs.
-           GeneratorOptions lock = base;
-           lock.foot_locking = true;
-           methods.push_back(MakeModelMethod(model, methods[0]->name() + " +foot-lock", lock));
-           GeneratorOptions raw = base;
-           raw.com_correction = 0;
-           raw.smoothing_frames = 0;
-           raw.foot_planting = false;
-           methods.push_back(MakeModelMethod(model, methods[0]->name() + " raw network", raw));
-           GeneratorOptions unsmoothed = base;
-           unsmoothed.smoothing_frames = 0;
-           methods.push_back(
-               MakeModelMethod(model, methods[0]->name() + " unsmoothed", unsmoothed));
-           GeneratorOptions planted = base;
-           planted.foot_planting = !base.foot_planting;
-           methods.push_back(MakeModelMethod(
-               model,
-               methods[0]->name() + (planted.foot_planting ? " +foot-plant" : " no foot-plant"),
-               planted));
-           GeneratorOptions fed_back = base;
-           fed_back.constrain_history = true;
-           methods.push_back(
-               MakeModelMethod(model, methods[0]->name() + " constrained history", fed_back));
-         }
-         if (!a->paper_model.empty()) {
-           // The paper's network as published: no foot locking (it has no contacts),
-           // and with the same COM constraint and smoothing as Poise, so the
-           // comparison is of the networks; its raw output is measured too.
-           auto paper = Model::Load(a->paper_model);
-           methods.push_back(MakeModelMethod(paper, "paper", base));
-           GeneratorOptions raw = base;
-           raw.com_correction = 0;
-           raw.smoothing_frames = 0;
-           raw.foot_planting = false;
-           methods.push_back(MakeModelMethod(paper, "paper raw network", raw));
-         }
-         if (!a->baseline_data.empty()) {
-           std::vector<std::string> training;
-           for (const std::string& f : FindBvhFiles(a->baseline_data)) {
-             if (!IsHeldOut(held_out, f)) training.push_back(f);
-           }
-           std::cerr << "nearest-neighbour baseline over " << training.size()
-                     << " training clips\n";
-           methods.push_back(MakeNearestNeighbourMethod(training));
-         }
-         std::vector<std::string> files;
-         for (const std::string& f : FindBvhFiles(a->inputs)) {
-           if (!a->held_out_only || IsHeldOut(held_out, f)) files.push_back(f);
-         }
-         if (files.empty())
-           throw std::runtime_error(
-               "no clips to evaluate (with --held-out-only: none of the inputs is a validation "
-               "clip of the model)");
-         std::vector<ClipScore> scores;
-         for (size_t i = 0; i < files.size(); ++i) {
-           std::cerr << "[" << i + 1 << "/" << files.size() << "] " << files[i] << "\n";
-           for (const auto& method : methods) {
-             for (const std::string& name : a->settings) {
-               EvalSetting setting = EvalSetting::kTeacher;
-               for (EvalSetting s : AllEvalSettings()) {
-                 if (name == EvalSettingName(s)) setting = s;
-               }
-               scores.push_back(ScoreClip(*method, files[i], setting));
-             }
-           }
-         }
-         std::cout << ScoreTables(scores);
-         if (!a->json.empty()) {
-           std::ofstream out(a->json);
-           out << ScoresJson(scores);
-           if (!out) throw std::runtime_error(a->json + ": cannot write");
-         }
-       }});
+  commands->push_back({app, [a, app] {
+                         const std::shared_ptr<const Model> model =
+                             Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
+                         if (a->envelope) {
+                           EvaluateEnvelopeMode(*a, model);
+                         } else if (app->count("--paths") > 0) {
+                           EvaluatePathsMode(*a, model);
+                         } else {
+                           EvaluateClipsMode(*a, model);
+                         }
+                       }});
 }
 
 }  // namespace poise::cli

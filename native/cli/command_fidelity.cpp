@@ -9,7 +9,7 @@
 #include <map>
 
 #include "commands.h"
-#include "poise/bvh_files.h"
+#include "poise/io/bvh_files.h"
 
 namespace poise::cli {
 namespace {

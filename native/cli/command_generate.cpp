@@ -3,14 +3,14 @@
 #include "com_csv.h"
 #include "commands.h"
 #include "default_model.h"
-#include "poise/center_of_mass.h"
-#include "poise/clip_ops.h"
-#include "poise/gait_metrics.h"
-#include "poise/motion_generator.h"
-#include "poise/motion_metrics.h"
-#include "poise/rig_bvh.h"
-#include "poise/target_bvh.h"
-#include "poise/target_retarget.h"
+#include "poise/io/rig_bvh.h"
+#include "poise/measure/gait_metrics.h"
+#include "poise/measure/motion_metrics.h"
+#include "poise/motion/motion_generator.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/clip_ops.h"
+#include "poise/target/target_bvh.h"
+#include "poise/target/target_retarget.h"
 
 namespace poise::cli {
 namespace {

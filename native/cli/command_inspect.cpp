@@ -1,7 +1,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "poise/bvh.h"
+#include "poise/io/bvh.h"
 #include "report_format.h"
 
 namespace poise::cli {

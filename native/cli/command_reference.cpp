@@ -1,8 +1,8 @@
 #include <iostream>
 
 #include "commands.h"
-#include "poise/bvh_files.h"
-#include "poise/gait_evaluation.h"
+#include "poise/eval/gait_evaluation.h"
+#include "poise/io/bvh_files.h"
 
 namespace poise::cli {
 

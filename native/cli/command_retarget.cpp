@@ -1,7 +1,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "poise/rig_bvh.h"
+#include "poise/io/rig_bvh.h"
 #include "report_format.h"
 
 namespace poise::cli {

@@ -1,7 +1,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "poise/training.h"
+#include "poise/learn/training.h"
 
 namespace poise::cli {
 

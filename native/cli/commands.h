@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "poise/retarget.h"
+#include "poise/io/retarget.h"
 
 namespace poise::cli {
 
@@ -21,11 +21,12 @@ void AddInspectCommand(CLI::App& root, std::vector<Command>* commands);
 void AddRetargetCommand(CLI::App& root, std::vector<Command>* commands);
 void AddComCommand(CLI::App& root, std::vector<Command>* commands);
 void AddFidelityCommand(CLI::App& root, std::vector<Command>* commands);
-#ifdef POISE_WITH_TORCH
-void AddTrainCommand(CLI::App& root, std::vector<Command>* commands);
 void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands);
 void AddEvalCommand(CLI::App& root, std::vector<Command>* commands);
 void AddReferenceCommand(CLI::App& root, std::vector<Command>* commands);
+#ifdef POISE_WITH_TORCH
+// The two commands that need LibTorch (training; the runtime against it).
+void AddTrainCommand(CLI::App& root, std::vector<Command>* commands);
 void AddBenchCommand(CLI::App& root, std::vector<Command>* commands);
 #endif
 

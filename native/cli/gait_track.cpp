@@ -3,9 +3,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "poise/center_of_mass.h"
-#include "poise/gait_metrics.h"
-#include "poise/kinematics.h"
+#include "poise/measure/gait_metrics.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/kinematics.h"
 
 namespace poise::cli {
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "poise/rig.h"
+#include "poise/rig/rig.h"
 
 namespace poise::cli {
 

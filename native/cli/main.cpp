@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "poise/units.h"
+#include "poise/io/units.h"
 
 namespace poise::cli {
 
@@ -47,11 +47,11 @@ int main(int argc, char** argv) {
   AddRetargetCommand(app, &commands);
   AddComCommand(app, &commands);
   AddFidelityCommand(app, &commands);
-#ifdef POISE_WITH_TORCH
-  AddTrainCommand(app, &commands);
   AddGenerateCommand(app, &commands);
   AddEvalCommand(app, &commands);
   AddReferenceCommand(app, &commands);
+#ifdef POISE_WITH_TORCH
+  AddTrainCommand(app, &commands);
   AddBenchCommand(app, &commands);
 #endif
   try {

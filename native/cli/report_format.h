@@ -3,7 +3,7 @@
 
 #include <ostream>
 
-#include "poise/retarget.h"
+#include "poise/io/retarget.h"
 
 namespace poise::cli {
 

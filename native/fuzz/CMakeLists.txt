@@ -15,8 +15,8 @@ set(POISE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined
 
 add_executable(bvh_fuzz
   bvh_fuzz.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../src/bvh_reader.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../src/bvh_writer.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../src/io/bvh_reader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../src/io/bvh_writer.cpp
 )
 target_include_directories(bvh_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_link_libraries(bvh_fuzz PRIVATE Eigen3::Eigen)

@@ -19,7 +19,7 @@
 #include <string>
 #include <string_view>
 
-#include "poise/bvh.h"
+#include "poise/io/bvh.h"
 
 namespace {
 

@@ -1,18 +1,14 @@
-# --- poise_learn: data set, LibTorch networks, training, evaluation. ---
+# --- poise_learn: the LibTorch networks and training (the data set and the
+# evaluation are poise_eval's). ---
 add_library(poise_learn STATIC
   src/pose_network.cpp
   src/torch_model.cpp
   src/torch_reference.cpp
-  src/dataset.cpp
   src/training.cpp
-  src/evaluation.cpp
   src/torch_kinematics.cpp
-  src/rollout_tracks.cpp
-  src/gait_evaluation.cpp
-  src/envelope.cpp
 )
 target_include_directories(poise_learn PUBLIC include PRIVATE src)
-target_link_libraries(poise_learn PUBLIC poise_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(poise_learn PUBLIC poise_eval ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(poise_learn PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 if(POISE_WITH_TESTS)
@@ -32,7 +28,5 @@ if(POISE_WITH_TESTS)
   endfunction()
   poise_learn_test(learn_test)
   poise_learn_test(runtime_test)
-  poise_learn_test(evaluation_test)
   poise_learn_test(gait_test)
-  poise_learn_test(envelope_test)
 endif()

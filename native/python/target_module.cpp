@@ -17,10 +17,10 @@
 #include <utility>
 #include <vector>
 
-#include "poise/rig.h"
-#include "poise/target_map.h"
-#include "poise/target_retarget.h"
-#include "poise/target_skeleton.h"
+#include "poise/rig/rig.h"
+#include "poise/target/target_map.h"
+#include "poise/target/target_retarget.h"
+#include "poise/target/target_skeleton.h"
 
 namespace py = pybind11;
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "poise/bvh.h"
+#include "poise/io/bvh.h"
 
 namespace poise {
 namespace {

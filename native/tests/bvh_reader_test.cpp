@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "poise/bvh.h"
+#include "poise/io/bvh.h"
 
 namespace poise {
 namespace {

@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "poise/bvh.h"
+#include "poise/io/bvh.h"
 
 namespace poise {
 namespace {

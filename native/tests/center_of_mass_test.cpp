@@ -2,7 +2,7 @@
 // own forward kinematics on rotation matrices), a pose computed on paper, and
 // the invariances of a rigid motion of the whole body.
 
-#include "poise/center_of_mass.h"
+#include "poise/rig/center_of_mass.h"
 
 #include <gtest/gtest.h>
 

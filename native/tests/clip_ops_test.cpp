@@ -1,15 +1,15 @@
 // Whole-clip operations: mirroring, putting a clip on the floor, conforming to another body.
 
-#include "poise/clip_ops.h"
+#include "poise/rig/clip_ops.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
-#include "poise/center_of_mass.h"
-#include "poise/kinematics.h"
-#include "poise/motion_metrics.h"
+#include "poise/measure/motion_metrics.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/kinematics.h"
 
 namespace poise {
 namespace {

@@ -4,16 +4,16 @@
 // feet a bake holds agree. Speeds are set by moving a known body at a known
 // speed, independent of the rule's own finite differences.
 
-#include "poise/contacts.h"
+#include "poise/motion/contacts.h"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "poise/foot_planting.h"
-#include "poise/gait_phase.h"
-#include "poise/kinematics.h"
-#include "poise/leg_ik.h"
+#include "poise/motion/foot_planting.h"
+#include "poise/motion/gait_phase.h"
+#include "poise/motion/leg_ik.h"
+#include "poise/rig/kinematics.h"
 
 namespace poise {
 namespace {

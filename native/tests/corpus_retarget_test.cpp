@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "poise/bvh.h"
-#include "poise/retarget.h"
+#include "poise/io/bvh.h"
+#include "poise/io/retarget.h"
 
 namespace poise {
 namespace {

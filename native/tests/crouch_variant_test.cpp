@@ -1,16 +1,16 @@
 // Crouch variants (training augmentation, a kinematic job of the core): the
 // feet stay where they were, the body lowers by the profile, the knees bend
 // forward and the COM sinks.
-#include "poise/crouch_variant.h"
+#include "poise/motion/crouch_variant.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "poise/center_of_mass.h"
-#include "poise/clip_ops.h"
-#include "poise/kinematics.h"
-#include "poise/retarget.h"
+#include "poise/io/retarget.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/clip_ops.h"
+#include "poise/rig/kinematics.h"
 
 namespace poise {
 namespace {

@@ -9,11 +9,11 @@
 #include <cmath>
 #include <string>
 
-#include "poise/bvh.h"
-#include "poise/kinematics.h"
-#include "poise/retarget.h"
-#include "poise/rotation.h"
-#include "poise/units.h"
+#include "poise/io/bvh.h"
+#include "poise/io/retarget.h"
+#include "poise/io/units.h"
+#include "poise/rig/kinematics.h"
+#include "poise/rig/rotation.h"
 
 namespace poise {
 namespace {

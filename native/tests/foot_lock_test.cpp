@@ -1,11 +1,11 @@
 // Foot locking, with positions worked out by hand: a planted foot stays
 // where it landed while the body moves on, and on release the correction
 // fades out linearly over release_frames.
-#include "poise/foot_lock.h"
+#include "poise/motion/foot_lock.h"
 
 #include <gtest/gtest.h>
 
-#include "poise/kinematics.h"
+#include "poise/rig/kinematics.h"
 
 namespace poise {
 namespace {

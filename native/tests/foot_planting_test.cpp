@@ -2,7 +2,7 @@
 // the air are left alone. Skating is measured with the evaluation's own metric
 // (motion_metrics.h), an independent computation from the planting's.
 
-#include "poise/foot_planting.h"
+#include "poise/motion/foot_planting.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "poise/center_of_mass.h"
-#include "poise/kinematics.h"
-#include "poise/leg_ik.h"
-#include "poise/motion_metrics.h"
+#include "poise/measure/motion_metrics.h"
+#include "poise/motion/leg_ik.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/kinematics.h"
 
 namespace poise {
 namespace {

@@ -3,7 +3,7 @@
 // the feet there with the COM kept. Skating and steps are measured with the
 // gait measures (gait_metrics.h), which know nothing of the plan.
 
-#include "poise/footstep_plan.h"
+#include "poise/motion/footstep_plan.h"
 
 #include <gtest/gtest.h>
 
@@ -11,11 +11,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "poise/center_of_mass.h"
-#include "poise/gait_metrics.h"
-#include "poise/gait_phase.h"
-#include "poise/kinematics.h"
-#include "poise/leg_ik.h"
+#include "poise/measure/gait_metrics.h"
+#include "poise/motion/gait_phase.h"
+#include "poise/motion/leg_ik.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/kinematics.h"
 
 namespace poise {
 namespace {

@@ -1,11 +1,11 @@
 // Gait measures against hand-built motion whose steps, slides and swing
 // heights are known by construction.
-#include "poise/gait_metrics.h"
+#include "poise/measure/gait_metrics.h"
 
 #include <gtest/gtest.h>
 
-#include "poise/kinematics.h"
-#include "poise/leg_ik.h"
+#include "poise/motion/leg_ik.h"
+#include "poise/rig/kinematics.h"
 
 namespace poise {
 namespace {

@@ -1,7 +1,7 @@
 // The history window and the feature encoder it shares with training:
 // re-expressing stored identity-frame features in a body frame must give
 // what EncodePose gives pose by pose, for both presets.
-#include "poise/history_window.h"
+#include "poise/net/history_window.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Forward kinematics on the rig: the iterative loop against the recursive
 // oracle, the rest pose against summed offsets, and a pose worked out by hand.
 
-#include "poise/kinematics.h"
+#include "poise/rig/kinematics.h"
 
 #include <gtest/gtest.h>
 

@@ -1,14 +1,14 @@
 // Two-bone leg IK: reaching, keeping the foot's world rotation, leaving the
 // rest of the body alone.
 
-#include "poise/leg_ik.h"
+#include "poise/motion/leg_ik.h"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "poise/kinematics.h"
-#include "poise/rotation.h"
+#include "poise/rig/kinematics.h"
+#include "poise/rig/rotation.h"
 
 namespace poise {
 namespace {

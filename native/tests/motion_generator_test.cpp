@@ -3,13 +3,13 @@
 // frame of the last pose (recomputed here through the whole, non-incremental
 // network), the gait phase advances by the predicted rate, the shown pose
 // holds the COM and the history keeps the network's own prediction.
-#include "poise/motion_generator.h"
+#include "poise/motion/motion_generator.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include "poise/center_of_mass.h"
+#include "poise/rig/center_of_mass.h"
 
 namespace poise {
 namespace {

@@ -1,11 +1,11 @@
 // Motion quality measures on clips whose answer is known in closed form.
 
-#include "poise/motion_metrics.h"
+#include "poise/measure/motion_metrics.h"
 
 #include <gtest/gtest.h>
 
-#include "poise/center_of_mass.h"
-#include "poise/rotation.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/rotation.h"
 
 namespace poise {
 namespace {

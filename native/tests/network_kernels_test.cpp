@@ -1,6 +1,6 @@
 // The network's one kernel, each instruction set this CPU runs, against the
 // product written out in double precision.
-#include "network_kernels.h"
+#include "net/network_kernels.h"
 
 #include <gtest/gtest.h>
 

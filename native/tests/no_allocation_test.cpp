@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "poise/motion_generator.h"
-#include "poise/network_runtime.h"
+#include "poise/motion/motion_generator.h"
+#include "poise/net/network_runtime.h"
 
 namespace {
 std::atomic<long> allocations{0};

@@ -1,12 +1,12 @@
 // Path filters and keyed paths against closed forms.
-#include "poise/path_filter.h"
+#include "poise/rig/path_filter.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
 
-#include "poise/keyed_path.h"
+#include "poise/motion/keyed_path.h"
 
 namespace poise {
 namespace {

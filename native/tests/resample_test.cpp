@@ -1,6 +1,6 @@
 // Sampling poses at fractional times (what the add-on resamples a 30 fps bake
 // to the scene's rate with), against values worked out by hand.
-#include "poise/resample.h"
+#include "poise/rig/resample.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // rig joint's position (FK of the output clip) is checked against its source
 // joint's position computed here with SourceSkeleton and the axis conversion.
 
-#include "poise/retarget.h"
+#include "poise/io/retarget.h"
 
 #include <gtest/gtest.h>
 
@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "poise/bind_pose.h"
-#include "poise/joint_map.h"
-#include "poise/kinematics.h"
-#include "poise/resample.h"
-#include "poise/rig_bvh.h"
-#include "poise/rotation.h"
-#include "poise/source_skeleton.h"
+#include "poise/io/bind_pose.h"
+#include "poise/io/joint_map.h"
+#include "poise/io/rig_bvh.h"
+#include "poise/io/source_skeleton.h"
+#include "poise/rig/kinematics.h"
+#include "poise/rig/resample.h"
+#include "poise/rig/rotation.h"
 
 namespace poise {
 namespace {

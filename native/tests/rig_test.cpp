@@ -2,7 +2,7 @@
 // of the paper), tails and mirror pairs. Expected values are written out here
 // from the issue, not read back from rig.cpp.
 
-#include "poise/rig.h"
+#include "poise/rig/rig.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Rotation helpers: the one axis conversion, Euler angles for every BVH
 // order, swings and the Wahba fit.
 
-#include "poise/rotation.h"
+#include "poise/rig/rotation.h"
 
 #include <gtest/gtest.h>
 

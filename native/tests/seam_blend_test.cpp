@@ -1,7 +1,7 @@
 // Blending out of a seed: the first generated frame continues the seed's
 // motion, the offset fades out, and the generated motion is untouched after.
 
-#include "poise/seam_blend.h"
+#include "poise/motion/seam_blend.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // channels, and compared joint by joint with the target motion it was
 // written from: every joint's world position and rotation, every frame.
 
-#include "poise/target_bvh.h"
+#include "poise/target/target_bvh.h"
 
 #include <gtest/gtest.h>
 
@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "poise/clip_ops.h"
-#include "poise/contacts.h"
-#include "poise/gait_metrics.h"
-#include "poise/kinematics.h"
-#include "poise/retarget.h"
-#include "poise/rotation.h"
-#include "poise/source_skeleton.h"
-#include "poise/target_retarget.h"
+#include "poise/io/retarget.h"
+#include "poise/io/source_skeleton.h"
+#include "poise/measure/gait_metrics.h"
+#include "poise/motion/contacts.h"
+#include "poise/rig/clip_ops.h"
+#include "poise/rig/kinematics.h"
+#include "poise/rig/rotation.h"
+#include "poise/target/target_retarget.h"
 
 namespace poise {
 namespace {

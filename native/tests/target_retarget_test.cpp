@@ -4,7 +4,7 @@
 // proportions); each result is checked against the rig's FK, an independent
 // computation of where the joints must be.
 
-#include "poise/target_retarget.h"
+#include "poise/target/target_retarget.h"
 
 #include <gtest/gtest.h>
 
@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "poise/kinematics.h"
-#include "poise/leg_ik.h"
-#include "poise/rotation.h"
-#include "poise/target_binding.h"
-#include "poise/target_feet.h"
-#include "poise/target_map.h"
-#include "poise/target_skeleton.h"
+#include "poise/motion/leg_ik.h"
+#include "poise/rig/kinematics.h"
+#include "poise/rig/rotation.h"
+#include "poise/target/target_binding.h"
+#include "poise/target/target_feet.h"
+#include "poise/target/target_map.h"
+#include "poise/target/target_skeleton.h"
 
 namespace poise {
 namespace {

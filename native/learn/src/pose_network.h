@@ -10,7 +10,7 @@
 
 #include <torch/torch.h>
 
-#include "poise/model.h"
+#include "poise/net/model.h"
 
 namespace poise {
 

@@ -13,7 +13,7 @@
 
 #include <torch/torch.h>
 
-#include "poise/rig.h"
+#include "poise/rig/rig.h"
 
 namespace poise {
 

@@ -10,8 +10,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "poise/model.h"
-#include "poise/pose_features.h"
+#include "poise/net/model.h"
+#include "poise/net/pose_features.h"
 #include "pose_network.h"
 
 namespace poise {

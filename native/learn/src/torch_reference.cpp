@@ -1,4 +1,4 @@
-#include "poise/torch_reference.h"
+#include "poise/learn/torch_reference.h"
 
 #include <cstring>
 

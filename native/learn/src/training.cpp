@@ -1,4 +1,4 @@
-#include "poise/training.h"
+#include "poise/learn/training.h"
 
 #include <unistd.h>
 #if defined(__GLIBC__)
@@ -12,9 +12,9 @@
 #include <numeric>
 #include <random>
 
-#include "dataset.h"
-#include "poise/clip_ops.h"
-#include "rollout_tracks.h"
+#include "poise/eval/dataset.h"
+#include "poise/eval/rollout_tracks.h"
+#include "poise/rig/clip_ops.h"
 #include "torch_kinematics.h"
 #include "torch_model.h"
 

@@ -4,15 +4,15 @@
 // 1.2 m/s).
 #include <gtest/gtest.h>
 
-#include "dataset.h"
-#include "poise/center_of_mass.h"
-#include "poise/clip_ops.h"
-#include "poise/evaluation.h"
-#include "poise/gait_evaluation.h"
-#include "poise/gait_metrics.h"
-#include "poise/gait_phase.h"
-#include "poise/keyed_path.h"
-#include "poise/motion_generator.h"
+#include "poise/eval/dataset.h"
+#include "poise/eval/evaluation.h"
+#include "poise/eval/gait_evaluation.h"
+#include "poise/measure/gait_metrics.h"
+#include "poise/motion/gait_phase.h"
+#include "poise/motion/keyed_path.h"
+#include "poise/motion/motion_generator.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/clip_ops.h"
 #include "torch_model.h"
 
 namespace poise {

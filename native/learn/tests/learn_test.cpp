@@ -9,14 +9,14 @@
 #include <fstream>
 #include <random>
 
-#include "dataset.h"
-#include "poise/center_of_mass.h"
-#include "poise/crouch_variant.h"
-#include "poise/kinematics.h"
-#include "poise/motion_generator.h"
-#include "poise/path_filter.h"
-#include "poise/training.h"
-#include "rollout_tracks.h"
+#include "poise/eval/dataset.h"
+#include "poise/eval/rollout_tracks.h"
+#include "poise/learn/training.h"
+#include "poise/motion/crouch_variant.h"
+#include "poise/motion/motion_generator.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/kinematics.h"
+#include "poise/rig/path_filter.h"
 #include "torch_kinematics.h"
 #include "torch_model.h"
 

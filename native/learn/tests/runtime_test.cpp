@@ -12,11 +12,11 @@
 #include <iterator>
 #include <random>
 
-#include "poise/keyed_path.h"
-#include "poise/motion_generator.h"
-#include "poise/network_runtime.h"
-#include "poise/torch_reference.h"
-#include "rollout_tracks.h"
+#include "poise/eval/rollout_tracks.h"
+#include "poise/learn/torch_reference.h"
+#include "poise/motion/keyed_path.h"
+#include "poise/motion/motion_generator.h"
+#include "poise/net/network_runtime.h"
 #include "torch_model.h"
 
 namespace poise {

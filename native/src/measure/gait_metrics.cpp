@@ -1,0 +1,192 @@
+#include "poise/measure/gait_metrics.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/kinematics.h"
+
+namespace poise {
+namespace {
+
+std::vector<RigGlobalPose> Globals(const RigClip& clip) {
+  std::vector<RigGlobalPose> g(clip.poses.size());
+  for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(clip.skeleton, clip.poses[f], &g[f]);
+  return g;
+}
+
+double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+// GaitContacts from the clip's global poses.
+std::vector<std::array<bool, 2>> ContactsOf(const std::vector<RigGlobalPose>& g, double floor) {
+  const size_t n = g.size();
+  std::vector<std::array<bool, 2>> out(n, {false, false});
+  for (size_t f = 0; f < n; ++f) {
+    for (int side = 0; side < 2; ++side) {
+      const int foot = side == 0 ? kLeftFoot : kRightFoot;
+      const bool low_now = LowestFootPointHeight(g[f], foot) - floor < kGaitContactHeight;
+      const bool low_next =
+          f + 1 < n ? LowestFootPointHeight(g[f + 1], foot) - floor < kGaitContactHeight : low_now;
+      out[f][side] = low_now && low_next;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::array<bool, 2>> GaitContacts(const RigClip& clip, double floor) {
+  return ContactsOf(Globals(clip), floor);
+}
+
+double FootSkatingCmS(const std::vector<std::array<GaitFootPoints, 2>>& feet, double floor) {
+  const size_t n = feet.size();
+  const auto low = [&](size_t f, int side) {
+    return std::min(feet[f][side][0].z(), feet[f][side][1].z()) - floor < kGaitContactHeight;
+  };
+  double skating = 0;
+  int feet_with_pairs = 0;
+  for (int side = 0; side < 2; ++side) {
+    double sum = 0;
+    int pairs = 0;
+    for (size_t f = 0; f + 1 < n; ++f) {
+      if (!low(f, side) || !low(f + 1, side)) continue;
+      // The point lowest in frame f (the toe tip when strictly lower, as
+      // LowestFootPoint), followed into f + 1.
+      const int point = feet[f][side][1].z() < feet[f][side][0].z() ? 1 : 0;
+      sum += (feet[f + 1][side][point] - feet[f][side][point]).head<2>().norm() * RigClip::kFps;
+      ++pairs;
+    }
+    if (pairs == 0) continue;
+    skating += sum / pairs;
+    ++feet_with_pairs;
+  }
+  return feet_with_pairs > 0 ? 100 * skating / feet_with_pairs : NAN;
+}
+
+GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>* com_in,
+                         double floor) {
+  GaitMeasures m;
+  const int n = clip.frame_count();
+  m.frames = n;
+  if (n < 2) return m;
+  const auto g = Globals(clip);
+  const auto contacts = ContactsOf(g, floor);
+  const std::vector<Eigen::Vector3d> own =
+      com_in ? std::vector<Eigen::Vector3d>{} : CenterOfMassTrack(clip);
+  const std::vector<Eigen::Vector3d>& com = com_in ? *com_in : own;
+  const int c = std::min<int>(n, static_cast<int>(com.size()));
+
+  for (int f = 1; f < c; ++f) m.com_travel_m += (com[f] - com[f - 1]).head<2>().norm();
+  m.mean_speed_m_s = m.com_travel_m / ((n - 1) / RigClip::kFps);
+
+  double skate_sum[2] = {0, 0}, foot_motion = 0;
+  int skate_pairs[2] = {0, 0};
+  m.lowest_foot_cm = 1e9;
+  std::vector<double> clearances;
+  int first_lift = -1;
+  // The COM starts to move where its horizontal speed first exceeds kMovingSpeed.
+  int move_start = -1;
+  for (int f = 1; f + 1 < c && move_start < 0; ++f) {
+    const double speed = (com[f + 1] - com[f - 1]).head<2>().norm() * RigClip::kFps / 2;
+    if (speed > GaitMeasures::kMovingSpeed) move_start = f;
+  }
+  int up_moving = 0;
+  for (int f = 0; f < c; ++f) {
+    const int a = std::max(0, f - 1), b = std::min(c - 1, f + 1);
+    if (b == a) continue;
+    const double speed = (com[b] - com[a]).head<2>().norm() * RigClip::kFps / (b - a);
+    if (speed <= GaitMeasures::kMovingSpeed) continue;
+    ++m.moving_frames;
+    up_moving += LowestFootPointHeight(g[f], kLeftFoot) - floor >= kGaitContactHeight &&
+                 LowestFootPointHeight(g[f], kRightFoot) - floor >= kGaitContactHeight;
+  }
+  if (m.moving_frames) m.both_feet_up_moving_fraction = double(up_moving) / m.moving_frames;
+  for (int side = 0; side < 2; ++side) {
+    const int foot = side == 0 ? kLeftFoot : kRightFoot;
+    bool swinging = false;
+    double swing_top = -1e9;
+    for (int f = 0; f < n; ++f) {
+      const double height = LowestFootPointHeight(g[f], foot) - floor;
+      m.lowest_foot_cm = std::min(m.lowest_foot_cm, 100 * height);
+      if (f + 1 < n) {
+        const FootPoint point = LowestFootPoint(g[f], foot);
+        const double speed =
+            (FootPointPosition(g[f + 1], foot, point) - FootPointPosition(g[f], foot, point))
+                .head<2>()
+                .norm() *
+            RigClip::kFps;
+        foot_motion += speed;
+        if (contacts[f][side]) {
+          skate_sum[side] += speed;
+          ++skate_pairs[side];
+        }
+      }
+      const bool in = contacts[f][side];
+      const bool was = f > 0 && contacts[f - 1][side];
+      if (f > 0 && in && !was) {
+        ++m.contact_onsets;
+        if (swinging) clearances.push_back(100 * swing_top);
+        swinging = false;
+      }
+      if (f > 0 && !in && was) {
+        // Lift-off: frame f - 1 was the last contact frame.
+        swinging = true;
+        swing_top = -1e9;
+        const int lift = f - 1;
+        const int earliest = move_start < 0 ? n : move_start - static_cast<int>(RigClip::kFps / 2);
+        if (lift >= earliest && (first_lift < 0 || lift < first_lift)) first_lift = lift;
+      }
+      if (swinging) swing_top = std::max(swing_top, height);
+    }
+  }
+  int feet_with_pairs = 0;
+  double skating = 0;
+  for (int side = 0; side < 2; ++side) {
+    if (skate_pairs[side] == 0) continue;
+    skating += skate_sum[side] / skate_pairs[side];
+    ++feet_with_pairs;
+  }
+  if (feet_with_pairs > 0) m.skating_cm_s = 100 * skating / feet_with_pairs;
+  if (m.com_travel_m >= 0.5) m.steps_per_m = m.contact_onsets / m.com_travel_m;
+  if (!clearances.empty()) {
+    m.swing_clearance_cm = Median(clearances);
+  }
+  if (move_start >= 0 && first_lift >= 0) {
+    m.first_step_s = (first_lift - move_start) / RigClip::kFps;
+  }
+  m.foot_motion_cm_s = 100 * foot_motion / (2.0 * (n - 1));
+  const double heading0 = HeadingOf(clip.poses[0].local_rotations[kHips]);
+  for (int f = 1; f < n; ++f) {
+    const double change =
+        std::abs(WrapAngle(HeadingOf(clip.poses[f].local_rotations[kHips]) - heading0));
+    m.heading_change_deg = std::max(m.heading_change_deg, change * 180 / M_PI);
+  }
+  return m;
+}
+
+double MovingSpeed(const std::vector<Eigen::Vector3d>& com) {
+  double sum = 0;
+  int count = 0;
+  for (size_t f = 1; f + 1 < com.size(); ++f) {
+    const double speed = (com[f + 1] - com[f - 1]).head<2>().norm() * RigClip::kFps / 2;
+    if (speed <= GaitMeasures::kMovingSpeed) continue;
+    sum += speed;
+    ++count;
+  }
+  return count ? sum / count : 0;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t k = v.size();
+  return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
+
+double HeadingDifferenceDegrees(double a, double b) {
+  return std::abs(std::remainder(a - b, 2 * M_PI)) * 180 / M_PI;
+}
+
+}  // namespace poise

@@ -1,0 +1,318 @@
+#include "poise/motion/motion_generator.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "poise/motion/contacts.h"
+#include "poise/motion/foot_planting.h"
+#include "poise/motion/footstep_plan.h"
+#include "poise/motion/gait_phase.h"
+#include "poise/motion/leg_ik.h"
+#include "poise/motion/seam_blend.h"
+#include "poise/net/pose_features.h"
+#include "poise/rig/center_of_mass.h"
+#include "poise/rig/clip_ops.h"
+#include "poise/rig/kinematics.h"
+#include "poise/rig/path_filter.h"
+
+namespace poise {
+namespace {
+
+bool IsFinite(const RigPose& pose) {
+  bool ok = pose.root_position.allFinite();
+  for (const auto& q : pose.local_rotations) ok = ok && q.coeffs().allFinite();
+  return ok;
+}
+
+}  // namespace
+
+ControlPath MakeControlPath(const Model& model, const std::vector<Eigen::Vector3d>& com,
+                            const std::vector<double>& headings, const GeneratorOptions& options) {
+  if (com.empty()) throw std::invalid_argument("the COM path is empty");
+  if (!headings.empty() && headings.size() != com.size()) {
+    throw std::invalid_argument("the facing has " + std::to_string(headings.size()) +
+                                " samples for " + std::to_string(com.size()) +
+                                " COM samples; give one heading per COM sample or none");
+  }
+  ControlPath control;
+  control.com.reserve(com.size());
+  const double max_step = options.max_com_speed / RigClip::kFps;
+  for (size_t f = 0; f < com.size(); ++f) {
+    if (!com[f].allFinite()) {
+      throw std::invalid_argument("COM sample " + std::to_string(f) + " is not a finite number");
+    }
+    Eigen::Vector3d c = com[f];
+    if (f > 0) {
+      const Eigen::Vector3d step = c - control.com.back();
+      if (step.norm() > max_step) {
+        c = control.com.back() + step.normalized() * max_step;
+        ++control.clamped_frames;
+      }
+    }
+    control.com.push_back(c);
+  }
+  for (size_t f = 0; f < headings.size(); ++f) {
+    if (!std::isfinite(headings[f])) {
+      throw std::invalid_argument("heading sample " + std::to_string(f) +
+                                  " is not a finite number");
+    }
+  }
+  const FeatureLayout& layout = model.layout();
+  control.com_input = ComInputPath(layout, control.com);
+  if (layout.facing) {
+    if (!headings.empty()) {
+      control.headings = headings;
+    } else if (options.facing == FacingMode::kTravel) {
+      control.headings = HeadingsOfTravel(control.com_input);
+    }
+  }
+  return control;
+}
+
+MotionGenerator::MotionGenerator(std::shared_ptr<const Model> model, GeneratorOptions options)
+    : model_(model ? std::move(model)
+                   : throw std::invalid_argument("MotionGenerator needs a model")),
+      options_(std::move(options)),
+      window_(model_->layout()),
+      workspace_(model_->runtime()),
+      control_(model_->layout().com_size()),
+      outputs_(model_->layout().output_size()) {
+  ResetStanding(Eigen::Vector3d(0, 0, 0));
+}
+
+RigPose StandingPoseAt(const Model& model, const Eigen::Vector3d& com, double heading) {
+  RigPose standing = model.standing_pose();
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()));
+  standing.local_rotations[kHips] = (yaw * standing.local_rotations[kHips]).normalized();
+  standing.root_position = yaw * standing.root_position;
+  // Put the standing COM under the requested one (floor height unchanged).
+  const Eigen::Vector3d offset = com - CenterOfMass(model.skeleton(), standing);
+  standing.root_position.x() += offset.x();
+  standing.root_position.y() += offset.y();
+  return standing;
+}
+
+void MotionGenerator::ResetStanding(const Eigen::Vector3d& com, double heading) {
+  Reset({StandingPoseAt(*model_, com, heading)});  // the standing phase (gait_phase.h)
+}
+
+void MotionGenerator::Reset(const std::vector<RigPose>& history) {
+  // A single pose is taken to be standing (gait_phase.h); a longer history
+  // implies the phase of its own steps, one frame on.
+  double phase = kGaitStandingPhase;
+  if (history.size() >= 2 && model_->layout().phase) {
+    RigClip clip;
+    clip.skeleton = model_->skeleton();
+    clip.poses = history;
+    const std::vector<double> labels = GaitPhase(FootContacts(clip));
+    phase = labels.back() + GaitPhaseRate(labels).back();
+  }
+  Reset(history, phase);
+}
+
+void MotionGenerator::Reset(const std::vector<RigPose>& history, double phase) {
+  if (history.empty()) throw std::invalid_argument("Reset needs at least one pose");
+  for (const RigPose& p : history) {
+    if (!IsFinite(p)) throw std::invalid_argument("Reset: the history holds a non-finite pose");
+  }
+  const int h = model_->history();
+  window_.Clear();
+  for (int k = 0; k < h - static_cast<int>(history.size()); ++k) window_.Push(history.front());
+  const size_t first = history.size() > static_cast<size_t>(h) ? history.size() - h : 0;
+  for (size_t k = first; k < history.size(); ++k) window_.Push(history[k]);
+  output_ = predicted_ = window_.back();
+  last_com_ = CenterOfMass(model_->skeleton(), window_.back());
+  foot_lock_.Reset();
+  phase_ = phase;
+}
+
+const RigPose& MotionGenerator::pose() const { return output_; }
+
+const RigPose& MotionGenerator::Step(const ControlPath& control, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(control.com.size()) ||
+      control.com_input.size() != control.com.size()) {
+    throw std::out_of_range("Step: frame " + std::to_string(frame) + " is outside the COM path");
+  }
+  const FeatureLayout& layout = model_->layout();
+  const BodyFrame body = BodyFrameOf(window_.back());
+  const int p = layout.pose_size();
+  const bool clocked = !control.phase.empty();
+  if (clocked) {
+    if (control.phase.size() != control.com.size()) {
+      throw std::invalid_argument("Step: the gait clock has " +
+                                  std::to_string(control.phase.size()) + " samples for " +
+                                  std::to_string(control.com.size()) + " COM samples");
+    }
+    phase_ = control.phase[frame];
+  }
+  EncodeControl(layout, control.com_input, control.headings.empty() ? nullptr : &control.headings,
+                frame, body, phase_, control_.data());
+  if (options_.network) {
+    options_.network->Predict(window_, body, control_.data(), outputs_.data());
+  } else {
+    model_->runtime().Run(window_, body, control_.data(), outputs_.data(), &workspace_);
+  }
+  const float* o = outputs_.data();
+  RigPose predicted = DecodePose(layout, o, body);
+  if (layout.has_contacts()) contacts_ = {o[p], o[p + 1]};
+  // The phase only runs forward, at most a tenth of a cycle a frame.
+  const double advance = layout.phase ? std::clamp<double>(o[layout.phase_output()], 0.0, 0.1) : 0;
+  const Eigen::Vector3d& target = control.com[frame];
+  RigPose shown = predicted;
+  if (options_.com_correction > 0) {
+    ApplyComConstraint(model_->skeleton(), target, options_.com_correction, &shown);
+  }
+  if (options_.foot_locking && layout.has_contacts()) {
+    foot_lock_.Apply(model_->skeleton(), contacts_, &shown);
+  }
+
+  if (!IsFinite(predicted) || !IsFinite(shown) || !std::isfinite(advance)) {
+    ++stats_.non_finite_frames;
+    predicted = window_.back();
+    shown = output_;
+  } else if (!clocked) {
+    phase_ += advance;
+  }
+  window_.Push(options_.constrain_history ? shown : predicted);
+  output_ = shown;
+  predicted_ = predicted;
+  last_com_ = target;
+  ++stats_.frames;
+  return output_;
+}
+
+std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
+                                    const std::vector<Eigen::Vector3d>& com_path,
+                                    const std::vector<RigPose>& seed,
+                                    const GeneratorOptions& options,
+                                    const std::function<bool(int, int)>& progress,
+                                    GeneratorStats* out_stats) {
+  return GenerateMotion(std::move(model), com_path, {}, seed, options, progress, out_stats);
+}
+
+std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
+                                    const std::vector<Eigen::Vector3d>& com_path,
+                                    const std::vector<double>& headings,
+                                    const std::vector<RigPose>& seed,
+                                    const GeneratorOptions& options,
+                                    const std::function<bool(int, int)>& progress,
+                                    GeneratorStats* out_stats) {
+  if (!model) throw std::invalid_argument("GenerateMotion needs a model");
+  ControlPath control = MakeControlPath(*model, com_path, headings, options);
+  const FeatureLayout& layout = model->layout();
+  MotionGenerator generator(model, options);
+  if (seed.empty()) {
+    generator.ResetStanding(control.com.front(),
+                            control.headings.empty() ? 0.0 : control.headings.front());
+  } else {
+    generator.Reset(seed);
+  }
+  // Footsteps by construction: planned from the path before generation, so
+  // the network reads the plan's clock.
+  const bool footsteps = options.footsteps && layout.phase;
+  FootstepPlan plan;
+  if (footsteps) {
+    const FootstepBody body = FootstepBodyOf(model->skeleton(), model->standing_pose());
+    const std::vector<double> facing =
+        control.headings.empty() ? HeadingsOfTravel(control.com_input) : control.headings;
+    plan =
+        PlanFootsteps(control.com, facing, ForwardKinematics(model->skeleton(), generator.pose()),
+                      generator.phase(), body);
+    control.phase = plan.phase;
+  }
+  // Low-frequency COM holding works on the network's own predictions, then
+  // smoothing and the constraint are applied to the whole path at once.
+  const bool low_frequency = options.hold_low_frequency_com && options.com_correction > 0 &&
+                             layout.com_sigma_xy > 0 && !options.foot_locking;
+  RigClip out;
+  out.skeleton = model->skeleton();
+  out.poses.reserve(control.com.size());
+  // The model's contact outputs, kept only for foot planting.
+  const bool keep_contacts = options.foot_planting && !footsteps && layout.has_contacts();
+  std::vector<Eigen::Vector2d> contacts;
+  if (keep_contacts) contacts.reserve(control.com.size());
+  const int total = static_cast<int>(control.com.size());
+  for (int f = 0; f < total; ++f) {
+    generator.Step(control, f);
+    out.poses.push_back(low_frequency ? generator.prediction() : generator.pose());
+    if (keep_contacts) contacts.push_back(generator.contacts());
+    if (progress && (f % 50 == 0 || f + 1 == total) && !progress(f + 1, total)) {
+      throw GenerationCancelled();
+    }
+  }
+  if (out_stats) {
+    *out_stats = generator.stats();
+    out_stats->clamped_com_frames = control.clamped_frames;
+  }
+  // Continuing a seed (a bake from the current action): no jump at the seam.
+  if (seed.size() >= 2 && !low_frequency) {
+    BlendFromSeed(seed, &out.poses);
+    for (int f = 0; f < std::min(total, kSeamBlendFrames) && options.com_correction > 0; ++f) {
+      ApplyComConstraint(out.skeleton, control.com[f], options.com_correction, &out.poses[f]);
+    }
+  }
+  if (options.smoothing_frames > 0) out = SmoothClip(out, options.smoothing_frames);
+  if (low_frequency) {
+    const std::vector<Eigen::Vector3d> own = CenterOfMassTrack(out);
+    const std::vector<Eigen::Vector3d> own_low =
+        SmoothPath(own, layout.com_sigma_xy, layout.com_sigma_z);
+    for (int f = 0; f < total; ++f) {
+      const Eigen::Vector3d target = control.com_input[f] + (own[f] - own_low[f]);
+      ApplyComConstraint(out.skeleton, target, options.com_correction, &out.poses[f]);
+    }
+  } else if (options.smoothing_frames > 0 && options.com_correction > 0) {
+    for (int f = 0; f < total; ++f) {
+      ApplyComConstraint(out.skeleton, control.com[f], options.com_correction, &out.poses[f]);
+    }
+  }
+  if (footsteps) {
+    const FootstepStats steps = FollowFootsteps(plan, &out);
+    if (out_stats) {
+      out_stats->steps = steps.steps;
+      out_stats->unreached_frames = steps.unreached;
+      out_stats->planted = plan.planted;
+    }
+  } else if (options.foot_planting) {
+    FootPlantingStats planting = PlantFootContacts(&out, contacts);
+    if (out_stats) out_stats->planted = std::move(planting.held);
+  } else if (out_stats) {
+    std::vector<RigGlobalPose> g(out.poses.size());
+    for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(out.skeleton, out.poses[f], &g[f]);
+    out_stats->planted = DetectFootContacts(g);
+  }
+  return out.poses;
+}
+
+std::vector<RigPose> GenerateTeacherForced(std::shared_ptr<const Model> model,
+                                           const std::vector<Eigen::Vector3d>& com_path,
+                                           const std::vector<RigPose>& truth,
+                                           const GeneratorOptions& options,
+                                           GeneratorStats* out_stats) {
+  if (truth.empty()) throw std::invalid_argument("teacher forcing needs at least one true pose");
+  MotionGenerator generator(model, options);
+  const int h = model->history(), n = static_cast<int>(truth.size());
+  // The facing and the gait phase are the capture's too.
+  RigClip truth_clip;
+  truth_clip.skeleton = model->skeleton();
+  truth_clip.poses = truth;
+  const std::vector<double> phase = GaitPhase(FootContacts(truth_clip));
+  std::vector<double> headings = FacingHeadings(truth_clip);
+  headings.resize(com_path.size(), headings.empty() ? 0.0 : headings.back());
+  const ControlPath control = MakeControlPath(*model, com_path, headings, options);
+  std::vector<RigPose> out;
+  out.reserve(com_path.size());
+  for (int f = 0; f < static_cast<int>(com_path.size()); ++f) {
+    const int end = std::max(1, std::min(f, n)), begin = std::max(0, end - h);
+    // The capture's phase: no estimate from the history every frame.
+    generator.Reset(std::vector<RigPose>(truth.begin() + begin, truth.begin() + end),
+                    phase[std::min(f, n - 1)]);
+    out.push_back(generator.Step(control, f));
+  }
+  if (out_stats) {
+    *out_stats = generator.stats();
+    out_stats->clamped_com_frames = control.clamped_frames;
+  }
+  return out;
+}
+
+}  // namespace poise

@@ -1,0 +1,229 @@
+#include "poise/target/target_binding.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "poise/rig/kinematics.h"
+#include "poise/rig/rotation.h"
+
+namespace poise {
+namespace {
+
+using Quat = Eigen::Quaterniond;
+using Vec = Eigen::Vector3d;
+
+Vec Unit(const Vec& v) { return v.norm() > 1e-12 ? Vec(v.normalized()) : v; }
+
+// The rotation that best turns the target's three directions from a bone
+// onto the rig's (unit vectors, equal weights: the lateral pair counts as
+// much as the long spine).
+Quat FitThree(const std::array<Vec, 3>& target, const std::array<Vec, 3>& rig) {
+  return FitRotation({Unit(target[0]), Unit(target[1]), Unit(target[2])},
+                     {Unit(rig[0]), Unit(rig[1]), Unit(rig[2])}, {1.0, 1.0, 1.0});
+}
+
+// The turn about world Z that takes the horizontal part of `from` onto that
+// of `to` (identity when either is vertical).
+Quat YawBetween(const Vec& from, const Vec& to) {
+  const Vec a(from.x(), from.y(), 0), b(to.x(), to.y(), 0);
+  if (a.norm() < 1e-9 || b.norm() < 1e-9) return Quat::Identity();
+  const double angle = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+  return Quat(Eigen::AngleAxisd(angle, Vec::UnitZ()));
+}
+
+// Elevation of `v` above the horizontal, radians.
+double Pitch(const Vec& v) { return std::atan2(v.z(), std::hypot(v.x(), v.y())); }
+
+// A foot within this of the rig's pitch at the reference (ankle to toe) is
+// taken as standing as the rig's does: it only turns about the vertical, so
+// that its own height of ankle over toe is kept.
+constexpr double kFlatFootPitch = 30 * M_PI / 180;
+
+// The chain of bones strictly between `below` and `top` (top's ancestors up
+// to, not including, below), lowest first.
+std::vector<int> BonesBetween(const TargetSkeleton& s, int below, int top) {
+  std::vector<int> chain;
+  for (int b = s.parents[top]; b >= 0 && b != below; b = s.parents[b]) chain.push_back(b);
+  return {chain.rbegin(), chain.rend()};
+}
+
+// The clavicles (unmapped bones between the chest and an upper arm) keep
+// their reference pose relative to the chest, unless that points them more
+// than kLinkMisaligned away from the rig's upper arm at rest (a T-pose's
+// clavicles point within 20-30 degrees of it), as in BVH files whose rest is
+// not a standing pose (CMU's, every bone along X: its clavicles ran up the
+// spine and put the shoulders 23 cm too high): then each swings onto the
+// rig's upper arm direction, out to the side, and turns with the chest.
+constexpr double kLinkMisaligned = 40 * M_PI / 180;
+
+void AlignLinkBones(const TargetSkeleton& t, int torso_bone, int limb_bone, int torso_joint,
+                    const Vec& rig_limb, TargetBinding* out, std::vector<Quat>* reference,
+                    std::vector<bool>* known) {
+  const std::vector<int> chain = BonesBetween(t, torso_bone, limb_bone);
+  if (chain.empty()) return;
+  const auto reference_of = [&](int b) {
+    for (; b >= 0; b = t.parents[b]) {
+      if ((*known)[b]) return (*reference)[b];
+    }
+    return Quat::Identity();
+  };
+  for (size_t k = 0; k < chain.size(); ++k) {
+    const int c = chain[k];
+    const int next = k + 1 < chain.size() ? chain[k + 1] : limb_bone;
+    const Quat base = reference_of(t.parents[c]);
+    const Vec direction = base * (t.heads[next] - t.heads[c]);
+    if (direction.norm() < 1e-6 ||
+        std::acos(std::clamp(direction.normalized().dot(rig_limb.normalized()), -1.0, 1.0)) <=
+            kLinkMisaligned) {
+      continue;
+    }
+    const Quat align = (SwingBetween(direction, rig_limb) * base).normalized();
+    out->bones[c] = {TargetBoneKind::kMapped, torso_joint, 0.0, align};
+    (*reference)[c] = align;
+    (*known)[c] = true;
+  }
+}
+
+}  // namespace
+
+TargetBinding BindTarget(const RigSkeleton& rig, const TargetSkeleton& target,
+                         const TargetMap& map) {
+  ValidateTargetSkeleton(target);
+  const std::string problem = CheckTargetMap(target, map);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  const RigGlobalPose rest = ForwardKinematics(rig, RigPose());
+  const auto& h = target.heads;
+  auto bone = [&map](int j) { return map.bones[j]; };
+  auto rig_at = [&rest](int j) { return rest.joint_positions[j]; };
+  auto rig_dir = [&rig](int j) { return rig.TailOffset(j); };
+  auto target_dir = [&](int j) { return Vec(TargetEndPoint(target, map, j) - h[bone(j)]); };
+
+  TargetBinding out;
+  out.bones.assign(target.bone_count(), TargetBoneBinding());
+  out.below_align.fill(Quat::Identity());
+  out.shared_offset.fill(Quat::Identity());
+  std::vector<int> joint_of(target.bone_count(), -1);
+  for (int j = 0; j < kRigJointCount; ++j) joint_of[bone(j)] = j;
+
+  // The body as a whole (head over the feet, the hips' and shoulders' left
+  // side) for the feet, which only turn about the vertical.
+  const Vec feet_t = 0.5 * (h[bone(kLeftFoot)] + h[bone(kRightFoot)]);
+  const Vec feet_r = 0.5 * (rig_at(kLeftFoot) + rig_at(kRightFoot));
+  const Quat body = FitThree({h[bone(kHead)] - feet_t, h[bone(kLeftUpLeg)] - h[bone(kRightUpLeg)],
+                              h[bone(kLeftArm)] - h[bone(kRightArm)]},
+                             {rig_at(kHead) - feet_r, rig_at(kLeftUpLeg) - rig_at(kRightUpLeg),
+                              rig_at(kLeftArm) - rig_at(kRightArm)});
+  out.body = body;
+
+  // Alignment of each mapped joint, parents first; shared chains in between.
+  std::vector<Quat> reference(target.bone_count(), Quat::Identity());
+  std::vector<bool> known(target.bone_count(), false);
+  // The alignment a bone has at the reference: its own when known, else its
+  // parent's (a bone nothing drives turns with its parent).
+  auto reference_of = [&](int b) {
+    for (; b >= 0; b = target.parents[b]) {
+      if (known[b]) return reference[b];
+    }
+    return Quat::Identity();
+  };
+  for (int j = 0; j < kRigJointCount; ++j) {
+    const int b = bone(j);
+    if (j == kLeftArm || j == kRightArm) {
+      AlignLinkBones(target, bone(kSpine), b, kSpine, rig_dir(j), &out, &reference, &known);
+    }
+    Quat align;
+    if (j == kHips) {
+      align = FitThree(
+          {h[bone(kSpine)] - h[b], h[bone(kLeftUpLeg)] - h[b], h[bone(kRightUpLeg)] - h[b]},
+          {rig_at(kSpine) - rig_at(kHips), rig_at(kLeftUpLeg) - rig_at(kHips),
+           rig_at(kRightUpLeg) - rig_at(kHips)});
+    } else if (j == kSpine) {
+      align = FitThree({h[bone(kHead)] - h[b], h[bone(kLeftArm)] - h[b], h[bone(kRightArm)] - h[b]},
+                       {rig_at(kHead) - rig_at(kSpine), rig_at(kLeftArm) - rig_at(kSpine),
+                        rig_at(kRightArm) - rig_at(kSpine)});
+    } else if ((j == kLeftFoot || j == kRightFoot) &&
+               std::abs(Pitch(body * target_dir(j)) - Pitch(rig_dir(j))) < kFlatFootPitch) {
+      align = YawBetween(body * target_dir(j), rig_dir(j)) * body;
+    } else {
+      // (A foot whose reference is far from the rig's pitch, as in BVH files
+      // whose rest is not a standing pose, swings like any bone.)
+      // The head swings from the chest's alignment: the neck between them
+      // shares the difference.
+      const Quat base = j == kHead ? reference[bone(kSpine)] : reference_of(target.parents[b]);
+      align = SwingBetween(base * target_dir(j), rig_dir(j)) * base;
+    }
+    align.normalize();
+    reference[b] = align;
+    known[b] = true;
+    out.bones[b] = {TargetBoneKind::kMapped, j, 0.0, align};
+
+    if (j == kSpine || j == kHead) {
+      const int below = bone(RigParent(j));
+      const Quat below_align = reference[below];
+      out.below_align[j] = below_align;
+      out.shared_offset[j] = Canonical((align * below_align.conjugate()).normalized());
+      const std::vector<int> chain = BonesBetween(target, below, b);
+      for (size_t k = 0; k < chain.size(); ++k) {
+        const double share = static_cast<double>(k + 1) / static_cast<double>(chain.size() + 1);
+        const Quat at = (Quat::Identity().slerp(share, out.shared_offset[j]) * below_align);
+        out.bones[chain[k]] = {TargetBoneKind::kShared, j, share, at.normalized()};
+        reference[chain[k]] = at.normalized();
+        known[chain[k]] = true;
+      }
+    }
+  }
+  for (int b = 0; b < target.bone_count(); ++b) {
+    if (out.bones[b].kind == TargetBoneKind::kRigid) out.bones[b].align = reference_of(b);
+  }
+  return out;
+}
+
+void TargetWorldRotations(const TargetSkeleton& target, const TargetBinding& binding,
+                          const std::array<Quat, kRigJointCount>& g,
+                          std::vector<Quat>* out_rotations) {
+  std::vector<Quat>& w = *out_rotations;
+  w.resize(target.bone_count());
+  for (int b = 0; b < target.bone_count(); ++b) {
+    const TargetBoneBinding& bb = binding.bones[b];
+    const Quat& r = target.rotations[b];
+    switch (bb.kind) {
+      case TargetBoneKind::kMapped:
+        w[b] = (g[bb.joint] * bb.align * r).normalized();
+        break;
+      case TargetBoneKind::kShared: {
+        const int j = bb.joint, below = RigParent(j);
+        const Quat bend = Canonical((g[below].conjugate() * g[j] * binding.shared_offset[j]));
+        w[b] = (g[below] * Quat::Identity().slerp(bb.share, bend.normalized()) *
+                binding.below_align[j] * r)
+                   .normalized();
+        break;
+      }
+      case TargetBoneKind::kRigid: {
+        const int p = target.parents[b];
+        w[b] = p < 0 ? r : (w[p] * target.rotations[p].conjugate() * r).normalized();
+        break;
+      }
+    }
+  }
+}
+
+void TargetForwardKinematics(const TargetSkeleton& target, int moving_root, const Vec& root_head,
+                             const std::vector<Quat>& rotations, std::vector<Vec>* out_heads) {
+  std::vector<Vec>& p = *out_heads;
+  p.resize(target.bone_count());
+  for (int b = 0; b < target.bone_count(); ++b) {
+    const int parent = target.parents[b];
+    if (b == moving_root) {
+      p[b] = root_head;
+    } else if (parent < 0) {
+      p[b] = target.heads[b];
+    } else {
+      p[b] = p[parent] + rotations[parent] * (target.rotations[parent].conjugate() *
+                                              (target.heads[b] - target.heads[parent]));
+    }
+  }
+}
+
+}  // namespace poise

@@ -1,0 +1,195 @@
+#include "poise/target/target_map.h"
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "poise/io/joint_map.h"
+
+namespace poise {
+namespace {
+
+// The deepest bone that is `a` or above it and also `b` or above it (-1).
+int CommonAncestor(const TargetSkeleton& s, int a, int b) {
+  for (int x = a; x >= 0; x = s.parents[x]) {
+    if (s.IsAncestorOrSelf(x, b)) return x;
+  }
+  return -1;
+}
+
+// The hips are where the legs and the spine meet. The name heuristics take the
+// shallowest bone named like hips ("root" is a synonym for BVH files, whose
+// root joint is the hips), which on an armature with a root bone under the
+// hips (Unreal's root > pelvis) is the wrong one: move down to the meeting
+// point when the named bone is above it.
+void UseLegsAndSpineMeetingForHips(const TargetSkeleton& s, TargetMap* map) {
+  const int left = map->bones[kLeftUpLeg], right = map->bones[kRightUpLeg];
+  const int spine = map->bones[kSpine];
+  if (left < 0 || right < 0 || spine < 0) return;
+  const int legs = CommonAncestor(s, left, right);
+  const int meet = legs >= 0 ? CommonAncestor(s, legs, spine) : -1;
+  if (meet < 0 || meet == map->bones[kHips]) return;
+  const int hips = map->bones[kHips];
+  if (hips >= 0 && !s.IsAncestorOrSelf(hips, meet)) return;  // named below the meeting: keep it
+  map->notes.push_back("Hips: using '" + s.names[meet] + "', where the legs and the spine meet" +
+                       (hips >= 0 ? " (below '" + s.names[hips] + "')" : std::string()));
+  map->bones[kHips] = meet;
+}
+
+}  // namespace
+
+TargetMap DetectTargetMap(const TargetSkeleton& skeleton) {
+  ValidateTargetSkeleton(skeleton);
+  const BvhDocument doc = SkeletonDocument(skeleton);
+  const JointMap joints = DetectPartialJointMap(doc);
+  TargetMap map;
+  map.family = joints.family;
+  map.notes = joints.notes;
+  map.bones = joints.joints;
+  UseLegsAndSpineMeetingForHips(skeleton, &map);
+  for (int j = 0; j < kRigJointCount; ++j) {
+    if (RigTailChild(j) >= 0 || map.bones[j] < 0) continue;
+    const SourcePoint& end = joints.tails[j];
+    // An End Site in the document is the bone's tail.
+    if (end.joint >= 0) map.ends[j] = {end.joint, end.end_site};
+  }
+  return map;
+}
+
+TargetMap ReadTargetMap(const TargetSkeleton& skeleton, const std::string& path) {
+  const std::string where = path + ": ";
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(where + "cannot open the bone map file");
+  nlohmann::json json;
+  try {
+    in >> json;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(where + "not valid JSON (" + e.what() + ")");
+  }
+  if (!json.is_object() || !json.contains("joints") || !json["joints"].is_object()) {
+    throw std::invalid_argument(where +
+                                "expected an object with a \"joints\" object, e.g. "
+                                "{\"joints\": {\"LeftArm\": \"upperarm_l\"}}");
+  }
+  std::string bone_list;
+  for (const std::string& name : skeleton.names) {
+    bone_list += (bone_list.empty() ? "" : ", ") + name;
+  }
+  const auto rig_joint = [&](const std::string& key) {
+    const int j = FindRigJoint(key);
+    if (j < 0) {
+      throw std::invalid_argument(where + "\"" + key + "\" is not a rig joint name");
+    }
+    return j;
+  };
+  // The first candidate the skeleton has: (bone, tail).
+  const auto point = [&](const std::string& key, const nlohmann::json& value, bool tails) {
+    std::vector<std::string> candidates;
+    if (value.is_string()) {
+      candidates.push_back(value.get<std::string>());
+    } else if (value.is_array()) {
+      for (const auto& v : value) {
+        if (v.is_string()) candidates.push_back(v.get<std::string>());
+      }
+    }
+    if (candidates.empty()) {
+      throw std::invalid_argument(where + "\"" + key +
+                                  "\": expected a bone name or a list of bone names");
+    }
+    for (std::string name : candidates) {
+      const bool end = tails && name.size() > 4 && name.compare(name.size() - 4, 4, "/end") == 0;
+      if (end) name.resize(name.size() - 4);
+      const int b = skeleton.Find(name);
+      if (b >= 0) return TargetPoint{b, end};
+    }
+    throw std::invalid_argument(where + "\"" + key + "\": the skeleton has no bone '" +
+                                candidates.front() + "'" +
+                                (candidates.size() > 1 ? " (nor any other candidate listed)" : "") +
+                                ". Its bones are: " + bone_list);
+  };
+  TargetMap map = DetectTargetMap(skeleton);
+  std::array<bool, kRigJointCount> given{};
+  for (const auto& [key, value] : json["joints"].items()) {
+    const int j = rig_joint(key);
+    map.bones[j] = point(key, value, false).bone;
+    map.ends[j] = TargetPoint{};  // the bone's own tail, unless "tails" says otherwise
+    given[j] = true;
+  }
+  if (json.contains("tails")) {
+    for (const auto& [key, value] : json["tails"].items()) {
+      const int j = rig_joint(key);
+      if (RigTailChild(j) >= 0) {
+        throw std::invalid_argument(where + "\"" + key +
+                                    "\" takes no tail: only Head, the hands and the feet do");
+      }
+      map.ends[j] = point(key, value, true);
+    }
+  }
+  std::string detected;
+  for (int j = 0; j < kRigJointCount; ++j) {
+    if (!given[j] && map.bones[j] >= 0) {
+      detected += (detected.empty() ? "" : ", ") + std::string(RigJointName(j));
+    }
+  }
+  map.family = "user";
+  map.notes.clear();
+  if (!detected.empty()) map.notes.push_back("not in " + path + ", detected: " + detected);
+  return map;
+}
+
+std::string CheckTargetMap(const TargetSkeleton& s, const TargetMap& map) {
+  for (int j = 0; j < kRigJointCount; ++j) {
+    const int b = map.bones[j];
+    if (b < 0) {
+      return std::string("no bone is mapped to rig joint ") + RigJointName(j) +
+             ": choose one in the bone map (a target needs hips, spine, head, both arms and "
+             "both legs)";
+    }
+    if (b >= s.bone_count()) {
+      return std::string("rig joint ") + RigJointName(j) + " is mapped to bone index " +
+             std::to_string(b) + ", expected one of the " + std::to_string(s.bone_count()) +
+             " bones";
+    }
+  }
+  for (int j = 0; j < kRigJointCount; ++j) {
+    for (int k = j + 1; k < kRigJointCount; ++k) {
+      if (map.bones[j] == map.bones[k]) {
+        return "bone '" + s.names[map.bones[j]] + "' is mapped to both " + RigJointName(j) +
+               " and " + RigJointName(k) + ": map each rig joint to its own bone";
+      }
+    }
+  }
+  for (int j = 1; j < kRigJointCount; ++j) {
+    const int parent = map.bones[RigParent(j)];
+    if (!s.IsAncestorOrSelf(parent, map.bones[j])) {
+      return std::string("rig joint ") + RigJointName(j) + " is mapped to bone '" +
+             s.names[map.bones[j]] + "', which is not below '" + s.names[parent] + "' (mapped to " +
+             RigJointName(RigParent(j)) + "): fix the map";
+    }
+  }
+  for (int j = 0; j < kRigJointCount; ++j) {
+    if (RigTailChild(j) >= 0) continue;
+    const TargetPoint& end = map.ends[j];
+    if (end.bone >= s.bone_count()) {
+      return std::string("the end point of ") + RigJointName(j) + " is bone index " +
+             std::to_string(end.bone) + ", expected one of the bones";
+    }
+    const double length = (TargetEndPoint(s, map, j) - s.heads[map.bones[j]]).norm();
+    if (!(length > 1e-4)) {
+      return std::string("rig joint ") + RigJointName(j) + ": bone '" + s.names[map.bones[j]] +
+             "' ends where it starts; map an end point (head top, hand or toe tip) below it";
+    }
+  }
+  return "";
+}
+
+Eigen::Vector3d TargetEndPoint(const TargetSkeleton& s, const TargetMap& map, int joint) {
+  const int child = RigTailChild(joint);
+  if (child >= 0) return s.heads[map.bones[child]];
+  const TargetPoint& end = map.ends[joint];
+  if (end.bone < 0) return s.tails[map.bones[joint]];
+  return end.tail ? s.tails[end.bone] : s.heads[end.bone];
+}
+
+}  // namespace poise
