@@ -26,19 +26,19 @@ def main():
     support.enable_addon(args)
     support.require_native(args)
     support.require_model(args)
-    from poise import core, properties
+    from poise import bake, models, properties
     context = bpy.context
     scene = context.scene
 
     # Cancelled: BakeCancelled, and no action made or assigned.
     armature, empty = demo_scene.build(context, fps=30, duration=20.0, model_path=args.model)
     actions = set(bpy.data.actions.keys())
-    job = core.prepare_bake(context, armature, model_path=args.model)
+    job = bake.prepare_bake(context, armature, model_path=args.model)
     calls = []
     try:
         job.generate(cancelled=lambda: calls.append(1) or len(calls) > 2)
         support.check(False, "a cancelled generation returned")
-    except core.BakeCancelled as e:
+    except bake.BakeCancelled as e:
         support.check("cancelled" in str(e), "message: %s" % e)
     support.check(job.result is None, "a cancelled job kept a result")
     support.check(len(calls) == 3, "generation went on after the cancel: %d calls" % len(calls))
@@ -51,7 +51,7 @@ def main():
 
     # On a worker thread, the main thread keeps running while it generates
     # (the native generator releases the GIL; no progress callback here).
-    job = core.prepare_bake(context, armature, model_path=args.model)
+    job = bake.prepare_bake(context, armature, model_path=args.model)
     worker = threading.Thread(target=job.generate)
     spins, t0 = 0, time.perf_counter()
     worker.start()
@@ -61,11 +61,11 @@ def main():
     support.check(job.result is not None, "the worker produced no result")
     support.check(spins > 10000, "the main thread ran %d loops in the %.2f s the worker "
                   "generated: the generator holds the GIL" % (spins, seconds))
-    result = core.finish_bake(context, job)
+    result = bake.finish_bake(context, job)
     support.check(result["frames"] == 601 and armature.animation_data.action == result["action"],
                   "finish_bake after a threaded generation: %r" % result.get("frames"))
     # The bindings measure any clip as the bake does, and hold a COM path.
-    module, model = core._native(), job.model
+    module, model = models._native(), job.model
     gait, contacts = module.measure_gait(model.rest_offsets, model.end_offsets,
                                          job.result["root"], job.result["rotations"])
     support.check(all(abs(gait[k] - job.result["gait"][k]) <= 1e-9 * (1 + abs(gait[k]))

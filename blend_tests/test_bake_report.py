@@ -38,8 +38,8 @@ def check_reference_is_the_bars():
     reference (the gait bars' code): checked against the JSON interpolated
     here, linearly between bins, held 0.3 m/s past the last, then none."""
     import json
-    from poise import core, quality
-    reference = core.gait_reference()
+    from poise import models, quality
+    reference = models.gait_reference()
     support.check(reference is not None, "the gait reference is missing")
     with open(os.path.join(support.REPO, "native", "paths", "gait_reference.json")) as f:
         bins = json.load(f)["steps_per_m"]
@@ -59,8 +59,8 @@ def check_reference_is_the_bars():
 
 
 def check_report_lines():
-    from poise import core, quality
-    reference = core._native().GaitReference()
+    from poise import models, quality
+    reference = models._native().GaitReference()
     reference.skating_cm_s = {"walk": 16.0}
     walk = quality.gait_report(gait(both_feet_up_moving_fraction=0.02), reference)
     support.check("Skate 17 cm/s (mocap 16)" in walk and "Both feet up: 2% moving" in walk,
@@ -97,7 +97,7 @@ def check_report_lines():
 
 def check_floating_bake(args):
     """A walk keyed 20 cm above where the body stands floats; the bake says so."""
-    from poise import core
+    from poise import bake
     context = bpy.context
     empty = support.new_rig_scene(args, 30)
     start = np.array(empty.location)
@@ -108,7 +108,7 @@ def check_floating_bake(args):
         empty.keyframe_insert("location", frame=1 + t * 30)
     context.scene.frame_end = 181
     reports = []
-    core.bake(context, empty.poise.armature, model_path=args.model,
+    bake.bake(context, empty.poise.armature, model_path=args.model,
               report=lambda level, message: reports.append((level, message)))
     stats = empty.poise.armature.poise
     warned = [m for level, m in reports if level == 'WARNING' and "both feet" in m]
@@ -123,7 +123,7 @@ def check_floating_bake(args):
 
 
 def check_status_text(args):
-    from poise import core
+    from poise import bake
     context = bpy.context
     empty = support.new_rig_scene(args, 24)
     start = np.array(empty.location)
@@ -133,15 +133,15 @@ def check_status_text(args):
         empty.location = (start[0], start[1] - 1.0 * t, start[2])
         empty.keyframe_insert("location", frame=1 + t * 24)
     context.scene.frame_end = 240
-    job = core.prepare_bake(context, empty.poise.armature, model_path=args.model)
+    job = bake.prepare_bake(context, empty.poise.armature, model_path=args.model)
     support.check(job.count == 240 and job.count30 == 300, "%d scene frames, %d samples"
                   % (job.count, job.count30))
     job.done = 101  # 101 of the 300 samples at 30 fps: 80 scene frames at 24
-    text = core.progress_text(job)
+    text = bake.progress_text(job)
     support.check("80 of 240 scene frames" in text and "30 fps" not in text,
                   "status bar: %r" % text)
     job.done = 300
-    support.check("240 of 240" in core.progress_text(job), core.progress_text(job))
+    support.check("240 of 240" in bake.progress_text(job), bake.progress_text(job))
 
 
 def check_panel_texts():

@@ -118,7 +118,7 @@ def check_keys(armature, action, frames):
 
 
 def bake_scene(args, fps):
-    from poise import action_io, core
+    from poise import action_io, bake, extract
     context = bpy.context
     scene = context.scene
     armature, empty = demo_scene.build(context, fps=fps, model_path=args.model)
@@ -149,7 +149,7 @@ def bake_scene(args, fps):
     check_keys(armature, action, frames)
 
     com_blender, low = pose_bone_com(armature, frames)
-    com_core = core.armature_com_track(armature, frames)
+    com_core = extract.armature_com_track(armature, frames)
     conversion = np.abs(com_blender - com_core).max()
     support.check(conversion < 1e-5, "pose-bone COM differs from the core's by %.2e m"
                   % conversion)
@@ -174,7 +174,7 @@ def bake_scene(args, fps):
     # The contact F-curves, one per foot, against the pose bones' own contacts.
     curves = {fc.data_path: fc for fc in support.fcurves(armature)}
     keyed = []
-    for prop in core.CONTACT_PROPERTIES:
+    for prop in bake.CONTACT_PROPERTIES:
         fc = curves.get('["%s"]' % prop)
         support.check(fc is not None, "no contact F-curve %s" % prop)
         support.check(prop in armature.keys(), "the armature has no property %s" % prop)

@@ -31,9 +31,9 @@ FIXTURES = os.path.join(support.REPO, "native", "tests", "fixtures", "mocap")
 def import_fixture(name):
     path = os.path.join(FIXTURES, name)
     reports = []
-    from poise import core
-    armature = core.import_bvh(bpy.context, path,
-                               report=lambda level, message: reports.append(message))
+    from poise import import_bvh
+    armature = import_bvh.import_bvh(bpy.context, path,
+                                     report=lambda level, message: reports.append(message))
     return armature, reports
 
 
@@ -99,24 +99,24 @@ def location_keys(empty, n):
 
 def bake_height(args, rig):
     """(median Hips height of the rig's bake, the model's standing Hips height)."""
-    from poise import action_io, core, rig_armature
+    from poise import action_io, models, rig_armature
     support.check(rig.poise.has_bake, "the rig was not baked")
-    standing_root, _ = core.load_model(args.model).standing_pose()
+    standing_root, _ = models.load_model(args.model).standing_pose()
     location, basis = action_io.read_pose_track(rig, np.arange(1, 61, dtype=float))
     root, _ = rig_armature.RestFrame(rig).from_pose_bones(location, basis)
     return float(np.median(root[:, 2])), float(standing_root[2])
 
 
 def check_extract_to_model_body(args, module):
-    from poise import action_io, core, rig_armature
+    from poise import action_io, extract, models, rig_armature
     context = bpy.context
     context.scene.poise.model_path = args.model
     capture, _ = import_fixture("08_01_240f.bvh")
     context.view_layer.objects.active = capture
     capture_action = capture.animation_data.action
     reports = []
-    core.extract_com(context, model_path=args.model,
-                     report=lambda level, message: reports.append(message))
+    extract.extract_com(context, model_path=args.model,
+                        report=lambda level, message: reports.append(message))
     empty = capture.poise.com_empty
     rig = empty.poise.armature
     support.check(rig is not None and rig != capture, "no rig of the model's body was offered")
@@ -126,7 +126,7 @@ def check_extract_to_model_body(args, module):
                   % (context.view_layer.objects.active.name, rig.name))
 
     # Item 4: the keys are the model body's COM of the conformed motion.
-    model = core.load_model(args.model)
+    model = models.load_model(args.model)
     rest = rig_armature.RestFrame(capture)
     frames = np.arange(1, 61, dtype=float)
     location, basis = action_io.read_pose_track(capture, frames)
@@ -161,7 +161,7 @@ def check_extract_to_model_body(args, module):
     support.check(bpy.ops.poise.bake(model_path=args.model) == {'FINISHED'}, "bake failed")
     height, standing = bake_height(args, rig)
     context.view_layer.objects.active = capture
-    core.extract_com(context, model_path=args.model, conform=False)
+    extract.extract_com(context, model_path=args.model, conform=False)
     context.view_layer.objects.active = rig
     support.check(bpy.ops.poise.bake(model_path=args.model) == {'FINISHED'}, "bake failed")
     crouched, _ = bake_height(args, rig)

@@ -118,8 +118,8 @@ def run(args, fps):
     # Extended, then continued from the current action.
     key_walk(empty, scene, start, DURATION_S)
     reports = []
-    from poise import core
-    core.bake(context, armature, model_path=args.model, start_pose='CURRENT',
+    from poise import bake
+    bake.bake(context, armature, model_path=args.model, start_pose='CURRENT',
               frame_start=first_end + 1, frame_end=last,
               report=lambda level, message: reports.append((level, message)))
     action = armature.animation_data.action

@@ -159,8 +159,8 @@ def main():
     # (test_capture_to_rig.py checks the conform itself).
     support.check(bpy.context.view_layer.objects.active == model_rig,
                   "Extract COM must leave the model's rig active, so that Bake bakes it")
-    from poise import core
-    model = core.load_model(args.model) if os.path.exists(args.model) else None
+    from poise import bake, models
+    model = models.load_model(args.model) if os.path.exists(args.model) else None
     if model is not None:
         body = module.conform_to_skeleton(clip["rest_offsets"], clip["end_offsets"],
                                           clip["root"], clip["rotations"], model.rest_offsets,
@@ -184,7 +184,7 @@ def main():
     before = action
     # A script may still bake the capture itself, naming it; Bake from the
     # selection refuses (test_capture_to_rig.py).
-    core.bake(bpy.context, armature, model_path=args.model, start_pose='CURRENT')
+    bake.bake(bpy.context, armature, model_path=args.model, start_pose='CURRENT')
     support.check(armature.animation_data.action != before and before.use_fake_user,
                   "re-bake must keep the imported action")
     own_body = armature.poise.com_error_mean_cm

@@ -95,7 +95,8 @@ def main():
     support.check(os.path.realpath(poise.__file__).startswith(os.path.realpath(installed)),
                   "enabled %s instead of the installed copy in %s" % (poise.__file__, installed))
     native = importlib.import_module(MODULE + ".native")
-    core = importlib.import_module(MODULE + ".core")
+    bake = importlib.import_module(MODULE + ".bake")
+    models = importlib.import_module(MODULE + ".models")
     action_io = importlib.import_module(MODULE + ".action_io")
     module = native.load()
     wheel_dir = os.path.join(os.path.realpath(resources), "extensions", ".local")
@@ -104,7 +105,7 @@ def main():
                   "_poise was not loaded from the installed wheel: %s" % module.__file__)
     support.check(module.BUILD_INFO["python"] == "%d.%d" % sys.version_info[:2],
                   "module built for Python %s" % module.BUILD_INFO["python"])
-    model = core.default_model_path()
+    model = models.default_model_path()
     support.check(model.startswith(installed) and os.path.exists(model),
                   "the packaged model is not used: %s" % model)
     target_map = importlib.import_module(MODULE + ".target_map")
@@ -123,7 +124,7 @@ def main():
     support.check(len(action_io.fcurves(armature)) == 3 + 4 * 15 + 2,
                   "the bake animates %d channels of the armature, expected 65"
                   % len(action_io.fcurves(armature)))
-    for prop in core.CONTACT_PROPERTIES:
+    for prop in bake.CONTACT_PROPERTIES:
         support.check('["%s"]' % prop in paths, "no contact F-curve %s" % prop)
     if action_io.SLOTTED:
         slot = anim.action_slot

@@ -62,11 +62,11 @@ def main():
     addon_utils.modules_refresh()
     bpy.ops.preferences.addon_enable(module="poise")
     import poise
-    from poise import core, native
+    from poise import models, native
     support.check(poise.__file__.startswith(user_scripts),
                   "enabled %s instead of the installed copy" % poise.__file__)
     support.check(native.load() is not None, "native module")
-    model = core.default_model_path()
+    model = models.default_model_path()
     support.check(model.startswith(os.path.dirname(poise.__file__)) and os.path.exists(model),
                   "the packaged model is not used: %s" % model)
     from poise import target_map

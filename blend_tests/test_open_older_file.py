@@ -23,7 +23,7 @@ def main():
     support.enable_addon(args)
     support.require_native(args)
     support.require_model(args)
-    from poise import action_io, core
+    from poise import action_io, bake
     support.check(os.path.exists(args.blend), "%s is missing: blend_save_reopen (Blender 3.4) "
                   "writes it" % args.blend)
     support.check(bpy.ops.wm.open_mainfile(filepath=args.blend) == {'FINISHED'},
@@ -35,7 +35,7 @@ def main():
                   "the 3.4 bake animates %d channels of the armature here, expected 65"
                   % len(curves))
     paths = {fc.data_path for fc in curves}
-    for prop in core.CONTACT_PROPERTIES:
+    for prop in bake.CONTACT_PROPERTIES:
         support.check('["%s"]' % prop in paths, "the contact F-curve %s is not read" % prop)
     frames = armature.poise.bake_frames
     for fc in curves:

@@ -36,11 +36,11 @@ def bake(args, rise):
     empty = support.new_rig_scene(args, FPS)
     key_path(empty, context.scene, rise)
     armature = empty.poise.armature
-    from poise import core
+    from poise.bake import finish_bake, prepare_bake
     reports = []
-    job = core.prepare_bake(context, armature, model_path=args.model)
+    job = prepare_bake(context, armature, model_path=args.model)
     job.generate()
-    result = core.finish_bake(context, job, report=lambda level, msg: reports.append((level, msg)))
+    result = finish_bake(context, job, report=lambda level, msg: reports.append((level, msg)))
     return armature, result, reports
 
 

@@ -113,12 +113,12 @@ def main():
     info = module.BUILD_INFO
     support.check(info["python"] == "%d.%d" % sys.version_info[:2],
                   "module built for Python %s" % info["python"])
-    from poise import core
+    from poise import models
     if os.path.exists(args.model):
-        core.load_model(args.model)
-        support.check(core._model_cache, "load_model did not cache the model")
+        models.load_model(args.model)
+        support.check(models._model_cache, "load_model did not cache the model")
     poise.unregister()
-    support.check(not core._model_cache, "unregister keeps a loaded model")
+    support.check(not models._model_cache, "unregister keeps a loaded model")
     print("OK: register/unregister/register")
 
 

@@ -37,7 +37,7 @@ def main():
     support.enable_addon(args)
     support.require_native(args)
     support.require_model(args)
-    from poise import action_io, core
+    from poise import action_io, bake
     context = bpy.context
     armature, empty = demo_scene.build(context, fps=30, duration=3.0, model_path=args.model)
     context.view_layer.objects.active = empty
@@ -71,7 +71,7 @@ def main():
         for channel, co in baked.items():
             support.check(np.array_equal(reopened[channel], co),
                           "%s[%d] changed on save and reopen" % channel)
-        for prop in core.CONTACT_PROPERTIES:
+        for prop in bake.CONTACT_PROPERTIES:
             support.check(('["%s"]' % prop, 0) in reopened and prop in armature.keys(),
                           "the contact F-curve %s is gone" % prop)
         support.check(all(np.array_equal(keys(empty)[c], co) for c, co in path.items()),

@@ -47,7 +47,8 @@ def main():
     support.enable_addon(args)
     support.require_native(args)
     support.require_model(args)
-    from poise import core, target_bake
+    from poise import target_bake
+    from poise.bake import BAKE_SUFFIX, BakeCancelled, prepare_bake
     context = bpy.context
     scene = context.scene
     rig, empty = demo_scene.build(context, fps=30, duration=2.0, model_path=args.model)
@@ -106,13 +107,13 @@ def main():
     # Cancelled (Esc in the UI): the target is untouched.
     before = pose_snapshot(target)
     actions = set(bpy.data.actions.keys())
-    job = core.prepare_bake(context, rig, model_path=args.model)
+    job = prepare_bake(context, rig, model_path=args.model)
     plan = target_bake.prepare(context, target.name, job)
     support.check(plan is not None and plan.obj == target, "no plan for the target")
     try:
         job.generate(cancelled=lambda: True)
         support.check(False, "a cancelled generation returned")
-    except core.BakeCancelled:
+    except BakeCancelled:
         pass
     support.check(pose_snapshot(target) == before and set(bpy.data.actions.keys()) == actions,
                   "a cancelled bake changed the target or the actions")
@@ -124,7 +125,7 @@ def main():
     scene.poise_target.armature = target
     support.check(bake() == {'FINISHED'}, "the bake with the panel's target failed")
     first = target.animation_data.action
-    support.check(first is not None and first.name.startswith(target.name + core.BAKE_SUFFIX),
+    support.check(first is not None and first.name.startswith(target.name + BAKE_SUFFIX),
                   "the panel's target got no bake")
     support.check(len(target.poise_target.joints) == 15 and
                   target.poise_target.map_source == "preset 'Mixamo'",

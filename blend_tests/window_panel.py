@@ -79,8 +79,8 @@ def build_scene(long_bake):
         bpy.context.view_layer.objects.active = empty
     scene = bpy.context.scene
     settings = scene.poise
-    from poise import core
-    if os.path.abspath(STATE["model"]) != os.path.abspath(core.default_model_path()):
+    from poise import models
+    if os.path.abspath(STATE["model"]) != os.path.abspath(models.default_model_path()):
         settings.model_path = STATE["model"]
     settings.use_scene_range = False
     settings.frame_start, settings.frame_end = scene.frame_start, scene.frame_end

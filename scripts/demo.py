@@ -203,8 +203,8 @@ def main():
     sys.path.insert(0, args.addon_dir)
     import poise
     poise.register()
-    from poise import core
-    model = args.model or core.default_model_path()
+    from poise import bake, models
+    model = args.model or models.default_model_path()
     if not os.path.exists(model):
         raise SystemExit("demo: model %s is missing (train it or pass --model)" % model)
     context = bpy.context
@@ -214,7 +214,7 @@ def main():
     else:
         armature, empty = demo_scene.build(context, fps=args.fps, model_path=model)
     context.view_layer.objects.active = empty
-    result = core.bake(context, armature=armature, model_path=model)
+    result = bake.bake(context, armature=armature, model_path=model)
     scene = context.scene
     frames = np.arange(scene.frame_start, scene.frame_end + 1, dtype=float)
     # How far the crouch is followed: the COM's drop from the standing second

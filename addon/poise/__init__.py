@@ -1,7 +1,16 @@
 """Poise: keyframe a centre-of-mass empty, bake a walking 15-joint armature.
 
-The work lives in plain modules (`core` and what it uses) that scripts and
-tests call without operators; this file only registers the add-on.
+The work lives in plain modules that scripts and tests call without
+operators: scene_rig (Add COM rig), bake, target_bake (a bake onto another
+armature too), extract (Extract COM) and import_bvh (Import BVH), and what
+they use; this file only registers the add-on.
+
+What the operators do, as plain functions: each takes the context (and
+optional objects), reports warnings and information through
+`report(level, message)` (levels as in Operator.report: 'INFO', 'WARNING')
+and raises PoiseError with a message that says what to do when it cannot
+proceed. They change the scene only once everything that can fail has been
+done.
 """
 
 bl_info = {
@@ -19,15 +28,16 @@ if "bpy" in locals():
     # Reloading the add-on (F3 > Reload Scripts) reloads the modules too.
     import importlib
     for _name in ("native", "rig_math", "rig_armature", "action_io", "facing_arrow",
-                  "continued_bake", "quality", "core", "target_math", "target_map",
-                  "target_armature", "target_detect", "target_pose", "target_bake", "target_ui",
-                  "properties", "operators", "panels"):
+                  "continued_bake", "quality", "models", "scene_rig", "bake", "extract",
+                  "import_bvh", "target_math", "target_map", "target_armature",
+                  "target_detect", "target_pose", "target_bake", "target_ui", "properties",
+                  "operators", "panels"):
         if _name in locals():
             importlib.reload(locals()[_name])
 
 import bpy  # noqa: E402,F401
 
-from . import core, facing_arrow, operators, panels, properties, target_ui  # noqa: E402
+from . import facing_arrow, models, operators, panels, properties, target_ui  # noqa: E402
 
 # target_ui after panels: its panel sits in the main one.
 _MODULES = (properties, operators, panels, facing_arrow, target_ui)
@@ -42,4 +52,4 @@ def unregister():
     for module in reversed(_MODULES):
         module.unregister()
     # Disabled, the add-on holds no model (its weights and prepared runtime).
-    core.forget_models()
+    models.forget_models()

@@ -1,4 +1,4 @@
-"""Operators: thin wrappers that turn core's PoiseError into reports."""
+"""Operators: thin wrappers that turn the plain modules' PoiseError into reports."""
 
 import threading
 import time
@@ -7,7 +7,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
-from . import core, target_bake
+from . import bake, extract, import_bvh, scene_rig, target_bake
 from .properties import BAKE_SETTINGS, BakeSettings
 from .rig_armature import PoiseError
 
@@ -58,7 +58,7 @@ class POISE_OT_add_com_rig(bpy.types.Operator):
         return _object_mode(cls, context)
 
     def execute(self, context):
-        return _run(self, core.add_com_rig, context, model_path=self.model_path)
+        return _run(self, scene_rig.add_com_rig, context, model_path=self.model_path)
 
 
 class POISE_OT_bake(BakeSettings, bpy.types.Operator):
@@ -123,9 +123,9 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         def report(level, message):
             self.report({level}, message)
         try:
-            self._job = core.prepare_bake(context, report=report, **self._arguments(context))
+            self._job = bake.prepare_bake(context, report=report, **self._arguments(context))
             self._plan = target_bake.prepare(context, self._target(context), self._job, report)
-        except core.PoiseError as e:
+        except PoiseError as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
         self._error = None
@@ -144,7 +144,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
     def _generate(self):
         try:
             self._job.generate()
-        except core.PoiseError as e:
+        except PoiseError as e:
             self._error = e
 
     def modal(self, context, event):
@@ -158,7 +158,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         if self._thread.is_alive():
             now = time.perf_counter()
             if now - self._status_at >= STATUS_SECONDS:
-                context.workspace.status_text_set(core.progress_text(self._job))
+                context.workspace.status_text_set(bake.progress_text(self._job))
                 self._status_at, self._status_shown = now, True
             return {'RUNNING_MODAL'}
         wm.event_timer_remove(self._timer)
@@ -170,7 +170,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         # mouse to move over the panel.
         _redraw_sidebars(context)
         if self._error is not None:
-            self.report({'WARNING'} if isinstance(self._error, core.BakeCancelled)
+            self.report({'WARNING'} if isinstance(self._error, bake.BakeCancelled)
                         else {'ERROR'}, str(self._error))
             return {'CANCELLED'}
 
@@ -178,7 +178,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
             self.report({level}, message)
         try:
             target_bake.finish(context, self._job, self._plan, report=report)
-        except core.PoiseError as e:
+        except PoiseError as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
         except ReferenceError:
@@ -228,7 +228,7 @@ class POISE_OT_extract_com(bpy.types.Operator):
         "--model-body), not the capture's own, which a taller or shorter body cannot walk")
 
     def execute(self, context):
-        return _run(self, core.extract_com, context, add_model_rig=self.add_model_rig,
+        return _run(self, extract.extract_com, context, add_model_rig=self.add_model_rig,
                     conform=self.conform_to_model, model_path=context.scene.poise.model_path)
 
 
@@ -259,7 +259,7 @@ class POISE_OT_import_bvh(bpy.types.Operator, ImportHelper):
         return _object_mode(cls, context)
 
     def execute(self, context):
-        return _run(self, core.import_bvh, context, self.filepath,
+        return _run(self, import_bvh.import_bvh, context, self.filepath,
                     source_units=self.source_units, map_path=self.map_path,
                     update_scene_range=self.update_scene_range, on_floor=self.on_floor)
 

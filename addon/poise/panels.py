@@ -2,7 +2,7 @@
 
 import bpy
 
-from . import core, native
+from . import native, scene_rig
 
 # What a label holds at the sidebar's default width and UI scale without
 # being cut (measured in a Blender 3.4 window: 27 characters cut).
@@ -29,7 +29,7 @@ class POISE_PT_main(bpy.types.Panel):
         settings = context.scene.poise
         layout.operator("poise.add_com_rig", icon='ARMATURE_DATA')
 
-        armature, empty = core.find_rig(context.active_object)
+        armature, empty = scene_rig.find_rig(context.active_object)
         col = layout.column(align=True)
         col.label(text="Rig: %s" % (armature.name if armature else "-"))
         col.label(text="COM empty: %s" % (empty.name if empty else "-"))

@@ -14,9 +14,11 @@ import json
 import bpy
 import numpy as np
 
-from . import action_io, core, target_detect, target_map, target_pose
+from . import action_io, models, target_detect, target_map, target_pose
+from .bake import BAKE_SUFFIX, check_units, finish_bake, prepare_bake, scene_poses
 from .rig_armature import PoiseError
 from .rig_math import JOINTS
+from .scene_rig import print_report
 from .target_armature import TargetArmature
 
 # Rig joint -> index, for the map's rows.
@@ -114,14 +116,14 @@ def _switches(obj, switches):
     return out
 
 
-def prepare(context, name, job, report=core.print_report):
-    """Checks the target called `name` for a bake of `job` (core.BakeJob);
+def prepare(context, name, job, report=print_report):
+    """Checks the target called `name` for a bake of `job` (bake.BakeJob);
     returns a TargetPlan, or None when the target is the rig itself. Raises
     PoiseError naming the armature and bone; changes nothing."""
     obj = find_target(context, name, job.armature)
     if obj is None:
         return None
-    core.check_units(context.scene, obj)
+    check_units(context.scene, obj)
     stored = stored_map(obj)
     if stored is not None:
         joints, tails = stored
@@ -136,7 +138,7 @@ def prepare(context, name, job, report=core.print_report):
                                                     found["source"], found["switches"],
                                                     found["ik_snap"])
     _check_map(obj, joints, tails)
-    module = core._native()
+    module = models._native()
     rig_matrix = job.matrix
     armature = TargetArmature(obj, np.linalg.inv(rig_matrix) @ np.array(obj.matrix_world))
     bones = [armature.index[joints[j]] for j in JOINTS]
@@ -179,8 +181,8 @@ def prepare(context, name, job, report=core.print_report):
 def solve(context, job, plan):
     """The target's motion and keys for a generated job: (frames, motion dict,
     keys, object matrices). Reads the scene, changes nothing."""
-    module = core._native()
-    frames, root, rotations, contacts = core.scene_poses(context, job)
+    module = models._native()
+    frames, root, rotations, contacts = scene_poses(context, job)
     rest = job.rest
     motion = module.retarget_to_target(rest.offsets, rest.end_offsets, root, rotations,
                                        contacts if plan.replant else None,
@@ -280,25 +282,25 @@ def _evaluated_parents(context, obj, action, frames, armature, bones):
     return out
 
 
-def finish(context, job, plan, report=core.print_report):
+def finish(context, job, plan, report=print_report):
     """Writes a generated job: the target's action (when there is a target)
-    and the rig's bake (core.finish_bake). Returns core.finish_bake's dict,
+    and the rig's bake (bake.finish_bake). Returns bake.finish_bake's dict,
     with "target" (a dict) when there is one."""
     if plan is None:
-        return core.finish_bake(context, job, report)
+        return finish_bake(context, job, report)
     if job.result is None:
         raise PoiseError("The bake has not been generated")
     obj = plan.obj
     frames, motion, keys, _ = solve(context, job, plan)
-    action = target_pose.write_action(obj, obj.name + core.BAKE_SUFFIX, frames, keys,
+    action = target_pose.write_action(obj, obj.name + BAKE_SUFFIX, frames, keys,
                                       plan.switches)
     try:
-        result = core.finish_bake(context, job, report)
+        result = finish_bake(context, job, report)
     except Exception:
         bpy.data.actions.remove(action)
         raise
     # Nothing can fail from here on.
-    previous = action_io.assign_action(obj, action, bake_prefix=obj.name + core.BAKE_SUFFIX)
+    previous = action_io.assign_action(obj, action, bake_prefix=obj.name + BAKE_SUFFIX)
     if plan.detected:
         store_map(obj, plan.joints, plan.tails, plan.source, plan.switch_map, plan.ik_snap_map)
     keyed = len(plan.channels.keyed)
@@ -331,11 +333,11 @@ def _mode_name(channels):
 
 
 def bake(context, target="", armature=None, model_path="", start_pose='STANDING',
-         frame_start=None, frame_end=None, foot_locking=False, report=core.print_report):
-    """core.bake, with the motion also put on `target` (an armature's name;
+         frame_start=None, frame_end=None, foot_locking=False, report=print_report):
+    """bake.bake, with the motion also put on `target` (an armature's name;
     '' or the rig's name: the rig only)."""
-    job = core.prepare_bake(context, armature, model_path, start_pose, frame_start, frame_end,
-                            foot_locking, report)
+    job = prepare_bake(context, armature, model_path, start_pose, frame_start, frame_end,
+                       foot_locking, report)
     plan = prepare(context, target, job, report)
     wm = context.window_manager
     wm.progress_begin(0, job.count30)

@@ -1,27 +1,27 @@
-"""What the operators do, as plain functions scripts and tests can call.
+"""Bake: the COM empty's path generated into a new action on the Poise rig.
 
-Each function takes the context (and optional objects), reports warnings and
-information through `report(level, message)` (levels as in
-Operator.report: 'INFO', 'WARNING') and raises PoiseError with a message
-that says what to do when it cannot proceed. They change the scene only once
-everything that can fail has been done.
+A bake is read from the scene and checked (prepare_bake, with the path
+checks check_not_capture, check_units, check_com_keys and check_com_path),
+generated (BakeJob.generate: no bpy, so it may run on another thread), then
+written into the scene (finish_bake); bake() does all three. target_bake.py
+puts the same bake on the animator's own armature as well.
+
+May use: models, scene_rig, action_io, continued_bake, facing_arrow, quality,
+rig_armature, rig_math and bpy; never Extract COM or Import BVH.
 """
 
 import dataclasses
 import math
-import os
 import time
 
 import bpy
 import numpy as np
 
-from . import (action_io, continued_bake, facing_arrow, native, quality, rig_armature,
-               rig_math)
+from . import (action_io, continued_bake, facing_arrow, models, quality, rig_armature,
+               rig_math, scene_rig)
 from .rig_armature import PoiseError
-from .rig_math import JOINTS, RIG_FPS
+from .rig_math import RIG_FPS
 
-MODEL_NAME = "poise_default.pmdl"
-REFERENCE_NAME = "gait_reference.json"
 # A bake's action is named after the armature plus this.
 BAKE_SUFFIX = ".poise_bake"
 # The armature's animated properties that hold each foot's contact (0/1).
@@ -30,178 +30,13 @@ CONTACT_PROPERTIES = ("poise_contact_left", "poise_contact_right")
 MIN_BAKE_FRAMES = 2
 
 
-def print_report(level, message):
-    print("Poise %s: %s" % (level, message))
-
-
-def default_model_path():
-    """The shipped model: inside the package (zip install) or in the checkout."""
-    packaged = os.path.join(native.PACKAGE_DIR, "models", MODEL_NAME)
-    if os.path.exists(packaged):
-        return packaged
-    return os.path.join(native.REPO_DIR, "models", MODEL_NAME)
-
-
-def gait_reference():
-    """The captured gait reference (native/paths/gait_reference.json, also in
-    the zip) as a _poise.GaitReference, the code `poise eval`'s gait bars
-    use; None when it is missing."""
-    for path in (os.path.join(native.PACKAGE_DIR, REFERENCE_NAME),
-                 os.path.join(native.REPO_DIR, "native", "paths", REFERENCE_NAME)):
-        if os.path.exists(path):
-            return _native().GaitReference.load(path)
-    return None
-
-
-def _native():
-    try:
-        return native.load()
-    except native.NativeModuleError as e:
-        raise PoiseError(str(e)) from e
-
-
-_model_cache = {}
-
-
-def forget_models():
-    """Drops the cached models (on unregister)."""
-    _model_cache.clear()
-
-
-def load_model(path=""):
-    """The model at `path` (default: the shipped one), cached while the file
-    is unchanged."""
-    module = _native()
-    path = bpy.path.abspath(path) if path else default_model_path()
-    if not os.path.exists(path):
-        raise PoiseError("Model file %s is missing: set the model path in the Poise panel "
-                         "(or train/copy the default model there)" % path)
-    key = (os.path.abspath(path), os.path.getmtime(path))
-    model = _model_cache.get(key)
-    if model is None:
-        try:
-            model = module.Model(path)
-        except ValueError as e:
-            raise PoiseError("Cannot use the model: %s" % e) from e
-        _model_cache.clear()
-        _model_cache[key] = model
-    return model
-
-
-def scene_fps(scene):
-    return scene.render.fps / scene.render.fps_base
-
-
-def _matrix(obj):
-    return np.array(obj.matrix_world, dtype=float)
-
-
-def _to_local(matrix, points):
-    inverse = np.linalg.inv(matrix)
-    return points @ inverse[:3, :3].T + inverse[:3, 3]
-
-
-def _to_world(matrix, points):
-    return points @ matrix[:3, :3].T + matrix[:3, 3]
-
-
-def find_rig(obj):
-    """(armature, com_empty) for an active armature or COM empty; either may be None."""
-    if obj is None:
-        return None, None
-    if obj.type == 'ARMATURE':
-        return obj, obj.poise.com_empty
-    if obj.type == 'EMPTY':
-        return obj.poise.armature, obj
-    return None, None
-
-
-def _select_only(context, obj):
-    """Selects `obj` alone and makes it active, as Blender's add operators do."""
-    for other in context.view_layer.objects:
-        other.select_set(False)
-    obj.select_set(True)
-    context.view_layer.objects.active = obj
-
-
-def _link(armature, empty):
-    armature.poise.role = 'RIG'
-    armature.poise.com_empty = empty
-    empty.poise.role = 'COM'
-    empty.poise.armature = armature
-
-
-# --- Add COM rig ----------------------------------------------------------------------------
-
-def _new_com_empty(context, name):
-    """A COM empty (a sphere) with a child arrow that shows its facing: the
-    arrow points along the empty's -Y, the way the rig faces at rest, so
-    keying the empty's Z rotation visibly turns where the body will face.
-    The arrow is hidden while the rotation is not keyed (facing_arrow.py):
-    the body then faces its travel, which the arrow cannot show."""
-    empty = bpy.data.objects.new(name, None)
-    empty.empty_display_type = 'SPHERE'
-    empty.empty_display_size = 0.08
-    empty.show_in_front = True
-    context.collection.objects.link(empty)
-    arrow = bpy.data.objects.new(name + "_facing", None)
-    arrow.empty_display_type = 'SINGLE_ARROW'
-    arrow.empty_display_size = 0.35
-    arrow.show_in_front = True
-    arrow.rotation_euler = (math.pi / 2, 0.0, 0.0)  # its +Z along the parent's -Y
-    arrow.parent = empty
-    arrow.hide_select = True
-    arrow.poise.role = facing_arrow.ROLE
-    arrow.hide_viewport = True  # nothing keyed yet
-    context.collection.objects.link(arrow)
-    return empty
-
-
-def add_com_rig(context, model_path="", name="PoiseRig", report=print_report):
-    """Creates the rig armature (rest from the model) and its linked COM empty,
-    placed at the 3D cursor. Returns (armature, empty)."""
-    module = _native()
-    try:
-        model = load_model(model_path)
-        offsets, end_offsets = model.rest_offsets, model.end_offsets
-        standing_root, standing_rot = model.standing_pose()
-    except PoiseError as e:
-        report('WARNING', "%s; using the default rig" % e)
-        offsets, end_offsets = module.default_rig()
-        standing_root = offsets[0]
-        standing_rot = np.tile([1.0, 0.0, 0.0, 0.0], (len(JOINTS), 1))
-    cursor = np.array(context.scene.cursor.location, dtype=float)
-    # A rig already standing at the cursor: put the new one beside it (1 m
-    # along X), not on top of it.
-    taken = [np.array(o.matrix_world.translation) for o in context.scene.objects
-             if o.type == 'ARMATURE' and o.poise.role == 'RIG']
-    while any(np.linalg.norm(cursor[:2] - t[:2]) < 0.5 for t in taken):
-        cursor[0] += 1.0
-    # The COM of the pose the bake starts from, standing on the floor under
-    # the rig's rest root.
-    root = np.array([offsets[0][0], offsets[0][1], standing_root[2]])
-    com = module.center_of_mass(offsets, end_offsets, root[None], standing_rot[None])[0]
-
-    armature = rig_armature.create_armature(context, name, offsets, end_offsets,
-                                            location=tuple(cursor))
-    empty = _new_com_empty(context, name + "_COM")
-    empty.location = tuple(cursor + com)
-    _link(armature, empty)
-    _select_only(context, empty)
-    report('INFO', "Added %s and %s: animate the empty's location, then Bake"
-           % (armature.name, empty.name))
-    return armature, empty
-
-
-# --- Bake -----------------------------------------------------------------------------------
-
 def _seed_from_action(armature, rest, scene, start, history):
     anim = armature.animation_data
     action = anim.action if anim else None
     if action is None:
         raise PoiseError("Start pose 'Current action' needs an action on '%s': "
                          "choose 'Standing' or bake/import one first" % armature.name)
-    fps = scene_fps(scene)
+    fps = scene_rig.scene_fps(scene)
     frames = start - np.arange(history, 0, -1) * fps / RIG_FPS
     location, basis = action_io.read_pose_track(armature, frames)
     return rest.from_pose_bones(location, basis)
@@ -265,7 +100,7 @@ class BakeJob:
             if progress is not None:
                 progress(done, total)
             return not (self._cancel or (cancelled is not None and cancelled()))
-        native_module = _native()
+        native_module = models._native()
         try:
             self.result = native_module.generate(
                 self.model, self.com30, self.seed_root, self.seed_rot, progress=callback,
@@ -286,7 +121,7 @@ def progress_text(job):
 
 
 def bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,
-         frame_end=None, foot_locking=False, report=print_report):
+         frame_end=None, foot_locking=False, report=scene_rig.print_report):
     """Bakes the COM empty's path into a new action on the armature.
 
     armature: the rig (default: from the active armature or COM empty).
@@ -304,13 +139,13 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
 
 
 def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,
-                 frame_end=None, foot_locking=False, report=print_report):
+                 frame_end=None, foot_locking=False, report=scene_rig.print_report):
     """Reads and checks everything a bake needs from the scene (raises
     PoiseError saying what is wrong); changes nothing. Returns a BakeJob."""
     t0 = time.perf_counter()
     scene = context.scene
     if armature is None:
-        armature, empty = find_rig(context.active_object)
+        armature, empty = scene_rig.find_rig(context.active_object)
         if armature is None:
             raise PoiseError("Select the Poise armature or its COM empty "
                              "(Add COM rig creates both)")
@@ -331,8 +166,8 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
     if count < MIN_BAKE_FRAMES:
         raise PoiseError("Frame range %d-%d has %d frame(s): a bake needs at least %d"
                          % (start, end, max(count, 0), MIN_BAKE_FRAMES))
-    model = load_model(model_path)
-    module = _native()
+    model = models.load_model(model_path)
+    module = models._native()
     difference = rest.max_difference(model.rest_offsets, model.end_offsets)
     if difference > 1e-3:
         report('WARNING', "Armature '%s' differs from the model's rig by %.1f cm: the COM "
@@ -340,10 +175,10 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
                % (armature.name, difference * 100))
 
     # The COM path at 30 fps, in armature space (the generator's world).
-    fps = scene_fps(scene)
+    fps = scene_rig.scene_fps(scene)
     count30 = rig_math.frame_count_at(fps, count, RIG_FPS)
     frames30 = start + np.arange(count30) * fps / RIG_FPS
-    matrix = _matrix(armature)
+    matrix = scene_rig._matrix(armature)
     check_com_keys(empty)
     path_world = action_io.sample_world_location(scene, empty, frames30)
     check_com_path(empty, frames30, path_world)
@@ -355,7 +190,7 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
     # COM when it continues one (continued_bake.py).
     com_world = path_world + continued_bake.path_offsets(earlier, fps, path_world,
                                                          (frames30 - start) / fps)
-    com30 = _to_local(matrix, com_world)
+    com30 = scene_rig._to_local(matrix, com_world)
     # The facing: the empty's keyed rotation about Z, in armature space; not
     # keyed, the body faces its direction of travel.
     headings = None
@@ -382,7 +217,7 @@ def scene_poses(context, job):
     """(frames, root (N, 3), rotations (N, 15, 4), contacts (N, 2)) of a
     generated BakeJob at the scene's frames, in the rig's armature space: what
     the bake writes on the rig (and what a bake onto a target follows)."""
-    module = _native()
+    module = models._native()
     scene = context.scene
     result, start, fps, count, count30 = job.result, job.start, job.fps, job.count, job.count30
     frames = np.arange(start, job.end + 1, dtype=float)
@@ -397,7 +232,7 @@ def scene_poses(context, job):
         # floor: hold the COM on the empty's path at the scene's own frames
         # (the constraint lifts such a foot back; the generator's floor is
         # the armature's z = 0).
-        scene_com = _to_local(job.matrix, _followed_path(scene, job, frames))
+        scene_com = scene_rig._to_local(job.matrix, _followed_path(scene, job, frames))
         root, rotations = module.apply_com_constraint(job.model.rest_offsets,
                                                       job.model.end_offsets, root, rotations,
                                                       scene_com)
@@ -405,8 +240,8 @@ def scene_poses(context, job):
         # The pose eases in from the current action's too; the COM kept.
         eased = continued_bake.blend_length(job.earlier, fps) + 1
         rotations = continued_bake.ease_pose(job.earlier, job.rest, fps, rotations)
-        target = _to_local(job.matrix, (job.com_world if at_30 else
-                                        _followed_path(scene, job, frames))[:eased])
+        target = scene_rig._to_local(job.matrix, (job.com_world if at_30 else
+                                                  _followed_path(scene, job, frames))[:eased])
         root[:eased], rotations[:eased] = module.apply_com_constraint(
             job.model.rest_offsets, job.model.end_offsets, root[:eased], rotations[:eased],
             target)
@@ -417,12 +252,12 @@ def scene_poses(context, job):
     return frames, root, rotations, contacts
 
 
-def finish_bake(context, job, report=print_report):
+def finish_bake(context, job, report=scene_rig.print_report):
     """Writes a generated BakeJob into the scene: the new action, its contact
     F-curves and the figures on armature.poise. Returns a dict of what happened."""
     if job.result is None:
         raise PoiseError("The bake has not been generated")
-    module = _native()
+    module = models._native()
     scene = context.scene
     armature, empty, rest, result = job.armature, job.empty, job.rest, job.result
     t0, fps, start, count, count30, matrix, headings = (
@@ -445,11 +280,11 @@ def finish_bake(context, job, report=print_report):
         # Quality of what will be shown, at the scene frames (at 30 fps the
         # samples the bake read already).
         target = job.com_world if at_30 else _followed_path(scene, job, frames)
-        com = _to_world(matrix, module.center_of_mass(rest.offsets, rest.end_offsets, root,
-                                                      rotations))
+        com = scene_rig._to_world(matrix, module.center_of_mass(rest.offsets, rest.end_offsets,
+                                                                root, rotations))
         com_mean, com_max = quality.com_error_cm(com, target)
         gait = result["gait"]
-        report_lines = quality.gait_report(gait, gait_reference())
+        report_lines = quality.gait_report(gait, models.gait_reference())
         warnings = quality.gait_warnings(gait)
     except Exception:
         bpy.data.actions.remove(action)
@@ -605,183 +440,3 @@ def check_com_path(empty, frames, com):
 
 def _finite(value):
     return float(value) if value is not None and math.isfinite(value) else 0.0
-
-
-# --- Extract COM ----------------------------------------------------------------------------
-
-def armature_com_track(armature, frames):
-    """World COM of the armature's action at `frames`, (N, 3)."""
-    module = _native()
-    rest = rig_armature.RestFrame(armature)
-    anim = armature.animation_data
-    if anim is None or anim.action is None:
-        raise PoiseError("Armature '%s' has no action: import a BVH or bake first"
-                         % armature.name)
-    location, basis = action_io.read_pose_track(armature, frames)
-    root, rotations = rest.from_pose_bones(location, basis)
-    local = module.center_of_mass(rest.offsets, rest.end_offsets, root, rotations)
-    return _to_world(_matrix(armature), local)
-
-
-def extract_com(context, armature=None, add_model_rig=True, conform=True, model_path="",
-                report=print_report):
-    """Writes the COM of the armature's action as location keys on its COM
-    empty (created and linked when missing), and its facing as Z rotation
-    keys, so that a re-bake keeps both. Returns the empty.
-
-    add_model_rig: when the armature's proportions are not the model's (an
-    imported BVH), also add a rig of the model's body beside it (the same
-    floor) that follows this empty, or reuse the one an earlier extract
-    added, and make it the active object: Bake then retargets the motion
-    onto the body the model animates (and refuses to bake over the capture,
-    see prepare_bake).
-    conform: with such a rig, the path is the one the model's body makes of
-    this motion, as `poise com --model-body` writes it (clip_ops.h
-    ConformToSkeleton: the rotations kept, the root path scaled by the ratio
-    of the leg lengths, on the floor), not the capture body's own: a COM
-    keyed at the capture's height makes a taller body crouch."""
-    if armature is None:
-        armature, _ = find_rig(context.active_object)
-    rig_armature.check_rig(armature)
-    anim = armature.animation_data
-    if anim is None or anim.action is None:
-        raise PoiseError("Armature '%s' has no action to extract the COM from: "
-                         "import a BVH or bake first" % armature.name)
-    empty = armature.poise.com_empty
-    if empty is not None and empty.parent is not None:
-        raise PoiseError("COM empty '%s' has a parent: clear it (Alt+P) first" % empty.name)
-    first, last = anim.action.frame_range
-    frames = np.arange(int(math.floor(first)), int(math.ceil(last)) + 1, dtype=float)
-    model = _model_body_for(armature, model_path, report) if add_model_rig else None
-    module = _native()
-    rest = rig_armature.RestFrame(armature)
-    location, basis = action_io.read_pose_track(armature, frames)
-    root, rotations = rest.from_pose_bones(location, basis)
-    offsets, end_offsets = rest.offsets, rest.end_offsets
-    matrix = _matrix(armature)
-    conformed = None
-    if model is not None and conform:
-        conformed = module.conform_to_skeleton(offsets, end_offsets, root, rotations,
-                                               model.rest_offsets, model.end_offsets)
-        own_height = float(np.median(module.center_of_mass(offsets, end_offsets, root,
-                                                           rotations)[:, 2]))
-        offsets, end_offsets = model.rest_offsets, model.end_offsets
-        root, rotations = conformed["root"], conformed["rotations"]
-    com = _to_world(matrix, module.center_of_mass(offsets, end_offsets, root, rotations))
-    headings = (module.facing_headings(offsets, end_offsets, root, rotations)
-                + rig_math.heading_of_matrix(rig_math.rotation_part(matrix)))
-
-    created = empty is None
-    if created:
-        empty = _new_com_empty(context, armature.name + "_COM")
-        _link(armature, empty)
-    action_io.write_location_keys(empty, frames, com, empty.name + "Action")
-    action_io.write_heading_keys(empty, frames, headings)
-    facing_arrow.sync(empty)
-    report('INFO', "%s COM empty '%s' with %d location and facing keys (frames %d-%d)"
-           % ("Created" if created else "Updated", empty.name, len(frames), frames[0],
-              frames[-1]))
-    if conformed is not None:
-        body_height = float(np.median(com[:, 2] - matrix[2, 3]))
-        report('INFO', "Conformed the path to the model's body, as poise com --model-body "
-               "does: the root path scaled by %.3f (legs %.3f m -> %.3f m), the COM at "
-               "%.3f m instead of the capture's %.3f m" % (
-                   conformed["leg_to_m"] / conformed["leg_from_m"], conformed["leg_from_m"],
-                   conformed["leg_to_m"], body_height, own_height))
-    if model is not None:
-        rig = _model_rig_for(context, armature, empty, model, report)
-        _select_only(context, rig)
-    return empty
-
-
-def _model_body_for(armature, model_path, report):
-    """The model whose body a rig for `armature` would have, or None when
-    there is none (the model cannot be loaded, or the armature already has
-    its proportions)."""
-    try:
-        model = load_model(model_path)
-    except PoiseError as e:
-        report('WARNING', "No rig of the model's body added: %s" % e)
-        return None
-    if rig_armature.RestFrame(armature).max_difference(model.rest_offsets,
-                                                       model.end_offsets) <= 1e-3:
-        return None
-    return model
-
-
-def _model_rig_for(context, armature, empty, model, report):
-    """The model-body rig that follows `empty` (see extract_com): the one an
-    earlier extract added, else a new one."""
-    rig = empty.poise.armature
-    if (rig is not None and rig != armature and rig.name in context.scene.objects and
-            rig_armature.RestFrame(rig).max_difference(model.rest_offsets,
-                                                       model.end_offsets) <= 1e-3):
-        report('INFO', "'%s' follows '%s' and is selected: Bake puts this motion on it"
-               % (rig.name, empty.name))
-        return rig
-    rig = rig_armature.create_armature(context, armature.name + "_Poise", model.rest_offsets,
-                                       model.end_offsets,
-                                       location=tuple(armature.matrix_world.translation))
-    rig.poise.role = 'RIG'
-    rig.poise.com_empty = empty
-    empty.poise.armature = rig  # a bake from the empty drives the model's body
-    report('INFO', "Added '%s', the model's body, following '%s', and selected it: Bake "
-           "puts this motion on the body the model animates" % (rig.name, empty.name))
-    return rig
-
-
-# --- Import BVH -----------------------------------------------------------------------------
-
-UNIT_CHOICES = ('AUTO', 'm', 'cm', 'mm', 'in', 'cmu')
-
-
-def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene_range=True,
-               on_floor=True, report=print_report):
-    """Reads a BVH (any skeleton the core supports) onto the rig as a new
-    armature with an action starting at the scene's first frame. on_floor:
-    the clip is moved up or down so its feet stand on the armature's floor
-    (z = 0), whatever height the file's skeleton put them at. Returns the
-    armature."""
-    module = _native()
-    try:
-        clip = module.import_bvh(bpy.path.abspath(filepath),
-                                 None if source_units in ('', 'AUTO') else source_units,
-                                 bpy.path.abspath(map_path) if map_path else None,
-                                 on_floor=on_floor)
-    except (ValueError, RuntimeError) as e:
-        raise PoiseError(str(e)) from e
-    scene = context.scene
-    fps = scene_fps(scene)
-    count30 = len(clip["root"])
-    start = scene.frame_start
-    count = rig_math.frame_count_at(RIG_FPS, count30, fps) if abs(fps - RIG_FPS) > 1e-9 \
-        else count30
-    frames = start + np.arange(count, dtype=float)
-    root, rotations = clip["root"], clip["rotations"]
-    if count != count30 or abs(fps - RIG_FPS) > 1e-9:
-        root, rotations = module.resample(root, rotations, (frames - start) * RIG_FPS / fps)
-    name = bpy.path.display_name_from_filepath(filepath) or "PoiseBVH"
-    armature = rig_armature.create_armature(context, name, clip["rest_offsets"],
-                                            clip["end_offsets"])
-    try:
-        rest = rig_armature.RestFrame(armature)
-        location, basis = rest.to_pose_bones(root, rotations)
-        action = action_io.build_rig_action(name, armature, frames, location, basis)
-    except Exception:
-        data = armature.data
-        bpy.data.objects.remove(armature)
-        bpy.data.armatures.remove(data)
-        raise
-    action_io.assign_action(armature, action)
-    armature.poise.role = 'RIG'
-    if update_scene_range:
-        scene.frame_end = int(frames[-1])
-    _select_only(context, armature)
-    report('INFO', "Imported %s (%s): %d frames" % (filepath, clip["family"], count))
-    if on_floor and abs(clip["floor_shift_m"]) >= 0.005:
-        report('INFO', "Put on the floor: moved %s by %.1f cm (its feet were %s it)"
-               % ("up" if clip["floor_shift_m"] > 0 else "down", abs(clip["floor_shift_m"]) * 100,
-                  "below" if clip["floor_shift_m"] > 0 else "above"))
-    for line in clip["report"].splitlines()[1:]:
-        report('INFO', line.strip())
-    return armature
