@@ -30,6 +30,7 @@ sys.path.insert(0, os.path.join(REPO, "blend_tests"))
 import demo_scene  # noqa: E402
 import poise  # noqa: E402
 import target_rigs  # noqa: E402
+from poise import models  # noqa: E402
 
 COLOURS = {"L": (0.20, 0.45, 0.85, 1.0), "R": (0.85, 0.25, 0.20, 1.0),
            "": (0.55, 0.55, 0.55, 1.0)}
@@ -39,7 +40,7 @@ def parse_args():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     parser = argparse.ArgumentParser()
     parser.add_argument("--out", default=os.path.join(REPO, "docs", "target", "rigify_strip.png"))
-    parser.add_argument("--model", default=os.path.join(REPO, "models", "poise_default.pmdl"))
+    parser.add_argument("--model", default=models.default_model_path())
     parser.add_argument("--frames", type=int, default=8, help="tiles in the strip")
     parser.add_argument("--tile", type=int, nargs=2, default=(200, 400), metavar=("W", "H"))
     return parser.parse_args(argv)
