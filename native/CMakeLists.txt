@@ -55,6 +55,23 @@ target_include_directories(poise_core PUBLIC include PRIVATE src)
 target_link_libraries(poise_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(poise_core PRIVATE -Wall -Wextra)
 
+if(POISE_WITH_TESTS)
+  include(GoogleTest)
+  # A test of eval/ or learn/ (tests/NAME.cpp of the calling folder, linked to
+  # LIBRARY): it sees the committed fixtures, models and gait reference.
+  function(poise_model_test name library)
+    add_executable(${name} tests/${name}.cpp)
+    target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main
+                          nlohmann_json::nlohmann_json)
+    target_compile_definitions(${name} PRIVATE
+      POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
+      POISE_PAPER_MODEL="${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl"
+      POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures"
+      POISE_GAIT_REFERENCE="${PROJECT_SOURCE_DIR}/native/paths/gait_reference.json")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
+  endfunction()
+endif()
+
 # --- poise_eval (eval/): data set and evaluation, on poise_core alone ---
 add_subdirectory(eval)
 

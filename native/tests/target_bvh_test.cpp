@@ -208,6 +208,17 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
     const auto degrees_between = [](const V& a, const V& b) {
       return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI;
     };
+    // The target's {ankle, toe tip} of a foot in a frame, from the file (its
+    // own size and place).
+    const auto target_foot = [&](int f, int foot) {
+      const int j = foot ? kRightFoot : kLeftFoot;
+      const int bone = target.map.bones[j];
+      const V ankle = BvhToBlender(poses[f].positions[bone]) * target.metres_per_unit;
+      const V toe = ankle + BvhToBlender(poses[f].rotations[bone]) *
+                                (TargetEndPoint(target.skeleton, target.map, j) -
+                                 target.skeleton.heads[bone]);
+      return FootPoints{ankle, toe};
+    };
     for (size_t f = 0; f < poses.size(); ++f) {
       const int frame = static_cast<int>(f);
       // The shoulders' height above the hip joints, against the rig's (at
@@ -233,12 +244,8 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
             footprint_sum += std::hypot(d.x(), d.y());
             ++footprints;
             // The stance foot's lower point above the floor (target space).
-            const V ankle =
-                BvhToBlender(poses[f].positions[target.map.bones[j]]) * target.metres_per_unit;
-            const V toe = ankle + BvhToBlender(poses[f].rotations[target.map.bones[j]]) *
-                                      (TargetEndPoint(target.skeleton, target.map, j) -
-                                       target.skeleton.heads[target.map.bones[j]]);
-            stance_sum += std::min(ankle.z(), toe.z());
+            const FootPoints points = target_foot(frame, j == kRightFoot);
+            stance_sum += std::min(points[0].z(), points[1].z());
           }
           continue;
         }
@@ -253,29 +260,19 @@ TEST(TargetMotionToBvh, EveryFamilyFollowsTheRigWithinTheIssuesFigures) {
     const double stance_cm = 100 * stance_sum / footprints;
     const double shoulder_cm = 100 * shoulder_sum / poses.size();
     const double target_skating = skating([&](int f, int foot) {
-      const int j = foot ? kRightFoot : kLeftFoot;
-      const int bone = target.map.bones[j];
-      const V ankle = BvhToBlender(poses[f].positions[bone]) * target.metres_per_unit;
-      const V toe = ankle + BvhToBlender(poses[f].rotations[bone]) *
-                                (TargetEndPoint(target.skeleton, target.map, j) -
-                                 target.skeleton.heads[bone]);
-      return FootPoints{motion.scaling.Invert(ankle), motion.scaling.Invert(toe)};
+      const FootPoints p = target_foot(f, foot);
+      return FootPoints{motion.scaling.Invert(p[0]), motion.scaling.Invert(p[1])};
     });
     // At the rig's size with heights scaled about the floor (a foot on the
     // target's floor is on the rig's).
     const double target_gait_skating = gait_skating([&](int f, int foot) {
-      const int j = foot ? kRightFoot : kLeftFoot;
-      const int bone = target.map.bones[j];
-      const V ankle = BvhToBlender(poses[f].positions[bone]) * target.metres_per_unit;
-      const V toe = ankle + BvhToBlender(poses[f].rotations[bone]) *
-                                (TargetEndPoint(target.skeleton, target.map, j) -
-                                 target.skeleton.heads[bone]);
-      const auto on_floor = [&](const V& p) {
-        V back = motion.scaling.Invert(p);
-        back.z() = p.z() / motion.scaling.scale;
-        return back;
-      };
-      return FootPoints{on_floor(ankle), on_floor(toe)};
+      FootPoints p = target_foot(f, foot);
+      for (V& point : p) {
+        const double height = point.z() / motion.scaling.scale;
+        point = motion.scaling.Invert(point);
+        point.z() = height;
+      }
+      return p;
     });
     std::printf(
         "%s: bone directions %.2f deg from the rig's (mean of 13 joints, max %.1f), "
