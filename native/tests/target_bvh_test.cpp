@@ -33,7 +33,8 @@ std::string Fixture(const std::string& name) {
   return std::string(POISE_FIXTURES_DIR) + "/mocap/" + name;
 }
 
-// 8 s of a captured walk (CMU 08_01, 1.2 m travelled).
+// 2 s of a captured walk (CMU 08_01 in the cgspeed conversion: 240 frames at
+// 120 fps, 60 at 30; its COM travels 3.2 m).
 constexpr const char* kWalk = "08_01_240f.bvh";
 
 // A real walk on the rig (a capture read by the BVH reader) and the contacts
