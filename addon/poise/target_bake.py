@@ -229,33 +229,52 @@ def _solve_evaluated(context, plan, frames, motion, rig_matrix, headings, keys):
                                  len(frames) - 1))
     previous = None
     confirming = False
-    for _ in range(EVALUATION_PASSES):
-        rows = sample if confirming else np.arange(len(frames))
-        action = target_pose.write_action(obj, obj.name + ".poise_solving", frames, keys,
-                                          plan.switches)
-        try:
-            parents = _evaluated_parents(context, obj, action, frames[rows], plan.armature,
-                                         bones)
-        finally:
-            bpy.data.actions.remove(action)
-        if previous is not None:
-            change = max(np.abs(parents[b] - previous[b][rows]).max() for b in bones)
-            if change < EVALUATION_TOLERANCE:
+    # The solve blocks the window (a long bake onto a control rig takes
+    # minutes): the cursor counts the frames evaluated, out of the two whole
+    # passes and the confirming one a rig like Rigify's takes.
+    wm = context.window_manager
+    expected = 2 * len(frames) + len(sample)
+    evaluated = 0
+    wm.progress_begin(0, expected)
+    try:
+        for _ in range(EVALUATION_PASSES):
+            rows = sample if confirming else np.arange(len(frames))
+            action = target_pose.write_action(obj, obj.name + ".poise_solving", frames, keys,
+                                              plan.switches)
+            try:
+                parents = _evaluated_parents(
+                    context, obj, action, frames[rows], plan.armature, bones,
+                    lambda k, start=evaluated: wm.progress_update(min(start + k, expected)))
+            finally:
+                bpy.data.actions.remove(action)
+            evaluated += len(rows)
+            if _settled(parents, previous, rows, bones):
                 break  # keys were solved against parents that have settled
             if confirming:
                 confirming = False
                 continue  # read every frame again, with the same keys
-        keys, objects = target_pose.solve_keys(plan.channels, motion, rig_matrix, headings,
-                                               parents)
-        previous = parents
-        confirming = True
+            keys, objects = target_pose.solve_keys(plan.channels, motion, rig_matrix, headings,
+                                                   parents)
+            previous = parents
+            confirming = True
+    finally:
+        wm.progress_end()
     return keys, objects
 
 
-def _evaluated_parents(context, obj, action, frames, armature, bones):
+def _settled(parents, previous, rows, bones):
+    """True when `parents` (read at `rows`) differ from the previous pass's
+    by less than EVALUATION_TOLERANCE there."""
+    if previous is None:
+        return False
+    return max(np.abs(parents[b] - previous[b][rows]).max() for b in bones) < EVALUATION_TOLERANCE
+
+
+def _evaluated_parents(context, obj, action, frames, armature, bones, progress=None):
     """{bone index: (N, 4, 4)} the armature-space poses of `bones`' parents
     that Blender evaluates at `frames` with `action` on `obj`; obj's own
-    action (and slot) and the current frame are put back."""
+    action (and slot) and the current frame are put back. `progress(k)` is
+    called every 50 frames evaluated."""
     scene = context.scene
     current, subframe = scene.frame_current, scene.frame_subframe
     anim = obj.animation_data
@@ -271,6 +290,8 @@ def _evaluated_parents(context, obj, action, frames, armature, bones):
             scene.frame_set(whole, subframe=float(frame - whole))
             for b, pb in zip(bones, pose_bones):
                 out[b][k] = np.array(pb.parent.matrix) if pb.parent is not None else np.eye(4)
+            if progress is not None and k % 50 == 49:
+                progress(k + 1)
     finally:
         if had_anim:
             obj.animation_data.action = before
