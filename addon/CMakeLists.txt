@@ -35,7 +35,7 @@ message(STATUS "Poise: _poise for Python ${POISE_PY_VERSION} (${Python_EXECUTABL
 pybind11_add_module(_poise ${POISE_REPO_DIR}/native/python/module.cpp
   ${POISE_REPO_DIR}/native/python/target_module.cpp)
 # The core only: the module runs the torch-free network runtime and never
-# links LibTorch (blend_tests/test_module_deps.py reads its dependencies).
+# links LibTorch (blend_tests/test_install_zip.py reads its dependencies).
 target_link_libraries(_poise PRIVATE poise_core)
 target_compile_definitions(_poise PRIVATE
   POISE_VERSION="${PROJECT_VERSION}"

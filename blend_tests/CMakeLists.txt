@@ -44,7 +44,7 @@ foreach(_series IN LISTS POISE_BPY_SERIES)
     set_tests_properties(bpy${_series}_install_extension PROPERTIES
                          FIXTURES_REQUIRED poise_fresh_extension)
   endif()
-  # Rigify (its generate step and three bakes, 1.5-2 minutes a version): in
+  # Rigify (its generate step and three bakes, about 1 minute a version): in
   # 4.5 LTS only of the wheels, beside 3.4, to keep CI under 20 minutes.
   if(_series STREQUAL "4.5")
     add_test(NAME bpy${_series}_target_rigify

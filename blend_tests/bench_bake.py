@@ -15,7 +15,6 @@ import sys
 import time
 
 import bpy
-import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 import poise_test_support as support  # noqa: E402

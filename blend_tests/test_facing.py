@@ -84,7 +84,6 @@ def main():
     support.enable_addon(args)
     support.require_native(args)
     support.require_model(args)
-    scene = bpy.context.scene
     check_arrow_shows_only_keyed_facing(args)
 
     # The empty shows its facing: a child arrow along its -Y.
