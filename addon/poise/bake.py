@@ -129,13 +129,19 @@ def bake(context, armature=None, model_path="", start_pose='STANDING', frame_sta
     Returns a dict of what happened (also stored on armature.poise)."""
     job = prepare_bake(context, armature, model_path, start_pose, frame_start, frame_end,
                        foot_locking, report)
+    generate_with_progress(context, job)
+    return finish_bake(context, job, report)
+
+
+def generate_with_progress(context, job):
+    """Generates `job` in this thread, the window manager's progress counting
+    its 30 fps frames (the blocking path of bake() and target_bake.bake())."""
     wm = context.window_manager
     wm.progress_begin(0, job.count30)
     try:
         job.generate(progress=lambda done, total: wm.progress_update(done))
     finally:
         wm.progress_end()
-    return finish_bake(context, job, report)
 
 
 def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,

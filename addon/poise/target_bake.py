@@ -15,7 +15,8 @@ import bpy
 import numpy as np
 
 from . import action_io, models, target_detect, target_map, target_pose
-from .bake import BAKE_SUFFIX, check_units, finish_bake, prepare_bake, scene_poses
+from .bake import (BAKE_SUFFIX, check_units, finish_bake, generate_with_progress, prepare_bake,
+                   scene_poses)
 from .rig_armature import PoiseError
 from .rig_math import JOINTS
 from .scene_rig import print_report
@@ -360,10 +361,5 @@ def bake(context, target="", armature=None, model_path="", start_pose='STANDING'
     job = prepare_bake(context, armature, model_path, start_pose, frame_start, frame_end,
                        foot_locking, report)
     plan = prepare(context, target, job, report)
-    wm = context.window_manager
-    wm.progress_begin(0, job.count30)
-    try:
-        job.generate(progress=lambda done, total: wm.progress_update(done))
-    finally:
-        wm.progress_end()
+    generate_with_progress(context, job)
     return finish(context, job, plan, report)

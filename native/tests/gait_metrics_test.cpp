@@ -144,32 +144,32 @@ TEST(GaitMeasures, StandingStillHasNoFootMotionAndNoHeadingChange) {
   EXPECT_NEAR(MeasureGait(turning).heading_change_deg, 59, 1e-6);
 }
 
-// FootSkatingCmS, from the feet's points alone, against MeasureGait on the
-// rig: a glide, a planted walk, and the walk sliding (every pose pushed on
-// 1 cm per frame, so its stance feet skate about 30 cm/s).
-TEST(FootSkating, FromTheFeetsPointsIsMeasureGaitsSkating) {
-  RigClip sliding = StaircaseWalk(5, 0.7, 0.08, 12, 14);
-  for (int f = 0; f < sliding.frame_count(); ++f) {
-    sliding.poses[f].root_position.y() -= 0.01 * f;
+// FootSkatingCmS on points whose figure is known by hand (MeasureGait's
+// skating is this function of the rig's feet, tested above on built walks):
+// the left foot slides on the floor at 1.2 m/s, ankle 8 cm up and toe tip on
+// the floor, so the toe is followed (120 cm/s); the right foot stands still
+// for 10 frames then rises over the contact height and slides at 3 m/s (not
+// counted). The mean of the feet: (120 + 0) / 2.
+TEST(FootSkating, FollowsEachFootsLowerPointOverItsContactPairsAboveTheFloor) {
+  std::vector<std::array<GaitFootPoints, 2>> feet;
+  for (int f = 0; f < 30; ++f) {
+    const double t = f / RigClip::kFps;
+    const Eigen::Vector3d left_toe(0.1, -1.2 * t, 0.0);
+    const Eigen::Vector3d left_ankle = left_toe + Eigen::Vector3d(0, 0.15, 0.08);
+    const bool up = f >= 10;
+    const Eigen::Vector3d right_ankle(-0.1, up ? -3.0 * t : 0.0, up ? 0.2 : 0.06);
+    const Eigen::Vector3d right_toe = right_ankle + Eigen::Vector3d(0, -0.15, -0.06);
+    feet.push_back({GaitFootPoints{left_ankle, left_toe}, GaitFootPoints{right_ankle, right_toe}});
   }
-  for (const RigClip& clip : {Glide(1.2, 90), StaircaseWalk(5, 0.7, 0.08, 12, 14), sliding}) {
-    std::vector<std::array<GaitFootPoints, 2>> feet;
-    for (const RigPose& pose : clip.poses) {
-      const RigGlobalPose g = ForwardKinematics(clip.skeleton, pose);
-      feet.push_back({GaitFootPoints{g.joint_positions[kLeftFoot], g.tail_positions[kLeftFoot]},
-                      GaitFootPoints{g.joint_positions[kRightFoot], g.tail_positions[kRightFoot]}});
+  EXPECT_NEAR(FootSkatingCmS(feet), 60.0, 1e-9);
+  // Heights are taken above the floor given.
+  for (auto& frame : feet) {
+    for (auto& foot : frame) {
+      for (auto& p : foot) p.z() += 0.5;
     }
-    const double expected = MeasureGait(clip).skating_cm_s;
-    EXPECT_NEAR(FootSkatingCmS(feet), expected, 1e-9);
-    // Heights are taken above the floor given.
-    for (auto& frame : feet) {
-      for (auto& foot : frame) {
-        for (auto& p : foot) p.z() += 0.5;
-      }
-    }
-    EXPECT_NEAR(FootSkatingCmS(feet, 0.5), expected, 1e-9);
   }
-  EXPECT_GT(MeasureGait(sliding).skating_cm_s, 20);
+  EXPECT_NEAR(FootSkatingCmS(feet, 0.5), 60.0, 1e-9);
+  EXPECT_TRUE(std::isnan(FootSkatingCmS(feet)));  // all 50 cm up: no contact
   EXPECT_TRUE(std::isnan(FootSkatingCmS({})));
 }
 

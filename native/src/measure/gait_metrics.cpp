@@ -81,8 +81,7 @@ GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>
   for (int f = 1; f < c; ++f) m.com_travel_m += (com[f] - com[f - 1]).head<2>().norm();
   m.mean_speed_m_s = m.com_travel_m / ((n - 1) / RigClip::kFps);
 
-  double skate_sum[2] = {0, 0}, foot_motion = 0;
-  int skate_pairs[2] = {0, 0};
+  double foot_motion = 0;
   m.lowest_foot_cm = 1e9;
   std::vector<double> clearances;
   int first_lift = -1;
@@ -112,16 +111,11 @@ GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>
       m.lowest_foot_cm = std::min(m.lowest_foot_cm, 100 * height);
       if (f + 1 < n) {
         const FootPoint point = LowestFootPoint(g[f], foot);
-        const double speed =
+        foot_motion +=
             (FootPointPosition(g[f + 1], foot, point) - FootPointPosition(g[f], foot, point))
                 .head<2>()
                 .norm() *
             RigClip::kFps;
-        foot_motion += speed;
-        if (contacts[f][side]) {
-          skate_sum[side] += speed;
-          ++skate_pairs[side];
-        }
       }
       const bool in = contacts[f][side];
       const bool was = f > 0 && contacts[f - 1][side];
@@ -141,14 +135,14 @@ GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>
       if (swinging) swing_top = std::max(swing_top, height);
     }
   }
-  int feet_with_pairs = 0;
-  double skating = 0;
-  for (int side = 0; side < 2; ++side) {
-    if (skate_pairs[side] == 0) continue;
-    skating += skate_sum[side] / skate_pairs[side];
-    ++feet_with_pairs;
+  std::vector<std::array<GaitFootPoints, 2>> feet(n);
+  for (int f = 0; f < n; ++f) {
+    for (int side = 0; side < 2; ++side) {
+      const int foot = side == 0 ? kLeftFoot : kRightFoot;
+      feet[f][side] = {g[f].joint_positions[foot], g[f].tail_positions[foot]};
+    }
   }
-  if (feet_with_pairs > 0) m.skating_cm_s = 100 * skating / feet_with_pairs;
+  m.skating_cm_s = FootSkatingCmS(feet, floor);
   if (m.com_travel_m >= 0.5) m.steps_per_m = m.contact_onsets / m.com_travel_m;
   if (!clearances.empty()) {
     m.swing_clearance_cm = Median(clearances);

@@ -65,8 +65,8 @@ using GaitFootPoints = std::array<Eigen::Vector3d, 2>;
 
 // The skating figure (cm/s) by the definitions above, of any skeleton's feet
 // (a target armature's, put back at the rig's size): feet[f][side], 30 fps,
-// heights above `floor`. NaN when no foot has a contact pair. For a rig
-// clip's feet it is MeasureGait's skating_cm_s.
+// heights above `floor`. NaN when no foot has a contact pair. MeasureGait's
+// skating_cm_s is this figure of the rig's feet.
 double FootSkatingCmS(const std::vector<std::array<GaitFootPoints, 2>>& feet, double floor = 0);
 
 // The measures of `clip`. `com` is the COM path whose travel counts (usually
