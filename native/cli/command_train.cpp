@@ -47,6 +47,7 @@ void AddTrainCommand(CLI::App& root, std::vector<Command>* commands) {
   app->add_flag("--resume", o->resume, "continue from OUTPUT.ckpt");
   app->add_flag("-q,--quiet", o->quiet, "no progress output");
   commands->push_back({app, [o] {
+                         SetUpTrainingProcess(o->threads);
                          const TrainingResult r = Train(*o);
                          std::cout << "wrote " << o->output << " in " << r.seconds
                                    << " s: train loss " << r.final_train_loss

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 
 #include "poise/eval/dataset.h"
 #include "poise/eval/rollout_tracks.h"
@@ -247,10 +248,198 @@ torch::Tensor OffsetsTensor(const FeatureLayout& layout) {
   return torch::tensor(std::vector<int64_t>(layout.com_offsets.begin(), layout.com_offsets.end()));
 }
 
+// The preset's recipe with the options' overrides (epochs, rollout).
+Recipe RecipeFor(const FeatureLayout& layout, const TrainingOptions& options) {
+  Recipe recipe = RecipeFor(layout);
+  if (options.epochs > 0) recipe.epochs = options.epochs;
+  if (recipe.rollout_from_epoch == -2) recipe.rollout_from_epoch = recipe.epochs / 2;
+  if (!options.rollout) recipe.rollout_from_epoch = -1;
+  return recipe;
+}
+
+std::unique_ptr<torch::optim::Optimizer> MakeOptimizer(const Recipe& recipe, TorchModel& impl) {
+  if (recipe.adam) {
+    return std::make_unique<torch::optim::Adam>(impl.network->parameters(),
+                                                torch::optim::AdamOptions(recipe.learning_rate));
+  }
+  return std::make_unique<torch::optim::SGD>(
+      impl.network->parameters(), torch::optim::SGDOptions(recipe.learning_rate).momentum(0.9));
+}
+
+// Step decay: the last quarter of the epochs at a tenth of the rate.
+void SetLearningRate(const Recipe& recipe, int epoch, torch::optim::Optimizer* optimizer) {
+  const double rate = epoch >= recipe.epochs * 3 / 4 && recipe.epochs > 1
+                          ? recipe.learning_rate * 0.1
+                          : recipe.learning_rate;
+  for (auto& group : optimizer->param_groups()) {
+    if (recipe.adam) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
+    } else {
+      static_cast<torch::optim::SGDOptions&>(group.options()).lr(rate);
+    }
+  }
+}
+
+// Loads the network and optimiser state of `checkpoint` into `impl` and
+// `optimizer`; returns the epochs it had done. Refuses (std::runtime_error) a
+// checkpoint of another architecture or COM window.
+int ResumeFromCheckpoint(const std::string& checkpoint, const FeatureLayout& layout,
+                         TorchModel* impl, torch::optim::Optimizer* optimizer) {
+  auto refuse = [&](const std::string& why) {
+    throw std::runtime_error("cannot resume from " + checkpoint +
+                             ": it does not match this preset and these options (" + why +
+                             "); train again without --resume, or with the options it was "
+                             "started with");
+  };
+  // Module::load takes the checkpoint's tensor shapes as they are, so a
+  // checkpoint of another architecture would load silently: compare.
+  std::vector<std::vector<int64_t>> shapes;
+  for (const auto& p : impl->network->named_parameters()) shapes.push_back(p.value().sizes().vec());
+  torch::Tensor offsets, epoch;
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(checkpoint);
+    impl->network->load(archive);
+    torch::serialize::InputArchive optimizer_archive;
+    archive.read("optimizer", optimizer_archive);
+    optimizer->load(optimizer_archive);
+    archive.read("com_offsets", offsets);
+    archive.read("epoch", epoch);
+  } catch (const c10::Error& e) {
+    refuse(e.what_without_backtrace());
+  }
+  size_t i = 0;
+  for (const auto& p : impl->network->named_parameters()) {
+    if (i >= shapes.size() || p.value().sizes().vec() != shapes[i++]) {
+      refuse("parameter " + p.key() + " has another shape");
+    }
+  }
+  if (!torch::equal(offsets, OffsetsTensor(layout))) refuse("it reads other COM samples ahead");
+  return epoch.item<int>();
+}
+
+// The resumable state after `epochs_done` epochs.
+void SaveCheckpoint(const std::string& checkpoint, const FeatureLayout& layout, int epochs_done,
+                    TorchModel& impl, torch::optim::Optimizer& optimizer) {
+  torch::serialize::OutputArchive archive;
+  impl.network->save(archive);
+  torch::serialize::OutputArchive optimizer_archive;
+  optimizer.save(optimizer_archive);
+  archive.write("optimizer", optimizer_archive);
+  archive.write("epoch", torch::tensor(epochs_done));
+  archive.write("com_offsets", OffsetsTensor(layout));
+  archive.save_to(checkpoint);
+}
+
+// Held-out clips relative to the folder they were found in, so the record
+// means the same on any machine.
+std::vector<std::string> ValidationClipNames(const DataSet& data,
+                                             const std::vector<std::string>& folders) {
+  std::vector<std::string> names;
+  for (const DataClip& c : data.validation) {
+    std::string name = c.path;
+    for (const std::string& folder : folders) {
+      const auto rel = std::filesystem::relative(c.path, folder);
+      if (!rel.empty() && rel.native().rfind("..", 0) != 0) {
+        name = rel.string();
+        break;
+      }
+    }
+    names.push_back(name);
+  }
+  return names;
+}
+
+// Appends one sample per rollout track (the network's own history) to `batch`.
+void AppendRolloutSamples(const FeatureLayout& layout, RolloutTracks* tracks, Batch* batch) {
+  const int count = tracks->size();
+  Batch r;
+  r.history = torch::empty({count, layout.history, layout.pose_size()});
+  r.com = torch::empty({count, layout.com_size()});
+  r.target = torch::empty({count, layout.output_size()});
+  tracks->WriteSamples(r.history.data_ptr<float>(), r.com.data_ptr<float>(),
+                       r.target.data_ptr<float>());
+  batch->history = torch::cat({batch->history, r.history});
+  batch->com = torch::cat({batch->com, r.com});
+  batch->target = torch::cat({batch->target, r.target});
+}
+
+// What a training step minimises, beside the normalised MSE.
+struct Losses {
+  const TorchRig* rig;
+  double position_weight = 0, com_weight = 0;  // 0 and 0: no kinematic losses
+  double skate_weight = 0;                     // TrainingOptions::skate_loss_weight
+  bool kinematic() const { return position_weight > 0 || com_weight > 0; }
+};
+
+// The loss of a batch: normalised MSE of the outputs `out`, plus (poise
+// preset) the kinematic losses, in units of kKinematicScale: the predicted
+// pose's joint and end positions against the target's, its COM against the
+// input COM, and the foot skating loss.
+torch::Tensor BatchLoss(const Losses& losses, const FeatureLayout& layout, const TorchModel& impl,
+                        const Batch& batch, const torch::Tensor& out, const torch::Tensor& t) {
+  torch::Tensor loss = torch::mse_loss(out, t);
+  if (!losses.kinematic()) return loss;
+  const TorchRig& rig = *losses.rig;
+  const torch::Tensor points = rig.Points(out * impl.norm.out_std + impl.norm.out_mean);
+  torch::Tensor target_points;
+  {
+    torch::NoGradGuard no_grad;
+    target_points = rig.Points(batch.target);
+  }
+  const torch::Tensor com_target =
+      batch.com.index({torch::indexing::Slice(), torch::indexing::Slice(0, 3)});
+  const double scale = 1.0 / (kKinematicScale * kKinematicScale);
+  loss = loss + losses.position_weight * scale * (points - target_points).pow(2).sum(-1).mean() +
+         losses.com_weight * scale * (rig.CenterOfMass(points) - com_target).pow(2).sum(-1).mean();
+  if (losses.skate_weight > 0) {
+    // Foot skating (TrainingOptions::skate_loss_weight). Both poses are in
+    // the body frame of the last history frame.
+    torch::Tensor previous;
+    {
+      torch::NoGradGuard no_grad;
+      previous = rig.Points(batch.history.select(1, layout.history - 1));
+    }
+    using torch::indexing::Slice;
+    const int p = layout.pose_size();
+    const torch::Tensor planted = batch.target.index({Slice(), Slice(p, p + 2)});  // [B, 2]
+    const torch::Tensor feet = torch::tensor(
+        {kLeftFoot, kRightFoot, kRigJointCount + kLeftFoot, kRigJointCount + kRightFoot});
+    const torch::Tensor slide = (points.index_select(1, feet) - previous.index_select(1, feet))
+                                    .index({Slice(), Slice(), Slice(0, 2)})
+                                    .pow(2)
+                                    .sum(-1);  // [B, 4]: ankles, then toes
+    loss = loss + losses.skate_weight * scale * (slide * planted.repeat({1, 2})).sum(-1).mean();
+  }
+  return loss;
+}
+
+// What the model file records of its training (Model::training).
+nlohmann::json TrainingRecord(const TrainingOptions& options, const Recipe& recipe,
+                              const DataSet& data, const Losses& losses, int epochs_done,
+                              const std::string& recipe_notes, const TrainingResult& result,
+                              double standing_height) {
+  return {
+      {"summary", "trained " + std::to_string(epochs_done) + " epochs on " +
+                      std::to_string(data.train.size()) + " clips" + recipe_notes +
+                      ", validation loss " + std::to_string(result.final_validation_loss)},
+      {"epochs", epochs_done},
+      {"seed", options.seed},
+      {"kinematic_loss", losses.kinematic()},
+      {"skate_loss_weight", losses.skate_weight},
+      {"crouch_variants", options.crouch_variants},
+      {"rollout_from_epoch", recipe.rollout_from_epoch < 0 ? -1 : recipe.rollout_from_epoch + 1},
+      {"threads", options.threads},
+      {"train_loss", result.final_train_loss},
+      {"validation_loss", result.final_validation_loss},
+      {"validation_com_cm", result.final_validation_com_cm},
+      {"validation_clips", result.validation_clips},
+      {"standing_height", standing_height}};
+}
+
 }  // namespace
 
-TrainingResult Train(const TrainingOptions& options) {
-  const auto start = Clock::now();
+void SetUpTrainingProcess(int threads) {
 #if defined(__GLIBC__)
   // Every step allocates and frees batch tensors of several MB. glibc serves
   // blocks that size with mmap and returns them with munmap, and the page
@@ -261,13 +450,19 @@ TrainingResult Train(const TrainingOptions& options) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 256 << 20);
 #endif
+  torch::set_num_threads(std::max(1, threads));
+}
+
+TrainingResult Train(const TrainingOptions& options) {
+  if (torch::get_num_threads() != std::max(1, options.threads)) {
+    throw std::logic_error("Train: LibTorch runs " + std::to_string(torch::get_num_threads()) +
+                           " threads, the options say " + std::to_string(options.threads) +
+                           ": call SetUpTrainingProcess(options.threads) first");
+  }
+  const auto start = Clock::now();
   torch::manual_seed(options.seed);
-  torch::set_num_threads(std::max(1, options.threads));
   const FeatureLayout layout = LayoutFor(options);
-  Recipe recipe = RecipeFor(layout);
-  if (options.epochs > 0) recipe.epochs = options.epochs;
-  if (recipe.rollout_from_epoch == -2) recipe.rollout_from_epoch = recipe.epochs / 2;
-  if (!options.rollout) recipe.rollout_from_epoch = -1;
+  const Recipe recipe = RecipeFor(layout, options);
   const bool bar = !options.quiet && isatty(2);
   auto log = [&](const std::string& s) {
     if (!options.quiet) std::fprintf(stderr, "%s\n", s.c_str());
@@ -298,73 +493,26 @@ TrainingResult Train(const TrainingOptions& options) {
   ComputeNormalisation(layout, data.train, train_samples, &impl->norm);
   impl->skeleton = data.skeleton;
   const TorchRig rig(data.skeleton);
-  const bool kinematic_loss = layout.preset == Preset::kPoise && options.kinematic_loss &&
-                              (recipe.position_weight > 0 || recipe.com_weight > 0);
-  const bool skate_loss = kinematic_loss && options.skate_loss_weight > 0;
+  Losses losses{&rig};
+  if (layout.preset == Preset::kPoise && options.kinematic_loss) {
+    losses.position_weight = recipe.position_weight;
+    losses.com_weight = recipe.com_weight;
+    if (losses.kinematic()) losses.skate_weight = std::max(0.0, options.skate_loss_weight);
+  }
   double standing_height = 0;
   impl->standing_pose = StandingPose(data.train, &standing_height);
 
-  std::unique_ptr<torch::optim::Optimizer> optimizer;
-  if (recipe.adam) {
-    optimizer = std::make_unique<torch::optim::Adam>(
-        impl->network->parameters(), torch::optim::AdamOptions(recipe.learning_rate));
-  } else {
-    optimizer = std::make_unique<torch::optim::SGD>(
-        impl->network->parameters(), torch::optim::SGDOptions(recipe.learning_rate).momentum(0.9));
-  }
+  const std::unique_ptr<torch::optim::Optimizer> optimizer = MakeOptimizer(recipe, *impl);
   const std::string checkpoint = options.output + ".ckpt";
   int first_epoch = 0;
   if (options.resume && std::filesystem::exists(checkpoint)) {
-    auto refuse = [&](const std::string& why) {
-      throw std::runtime_error("cannot resume from " + checkpoint +
-                               ": it does not match this preset and these options (" + why +
-                               "); train again without --resume, or with the options it was "
-                               "started with");
-    };
-    // Module::load takes the checkpoint's tensor shapes as they are, so a
-    // checkpoint of another architecture would load silently: compare.
-    std::vector<std::vector<int64_t>> shapes;
-    for (const auto& p : impl->network->named_parameters())
-      shapes.push_back(p.value().sizes().vec());
-    torch::Tensor offsets, epoch;
-    try {
-      torch::serialize::InputArchive archive;
-      archive.load_from(checkpoint);
-      impl->network->load(archive);
-      torch::serialize::InputArchive optimizer_archive;
-      archive.read("optimizer", optimizer_archive);
-      optimizer->load(optimizer_archive);
-      archive.read("com_offsets", offsets);
-      archive.read("epoch", epoch);
-    } catch (const c10::Error& e) {
-      refuse(e.what_without_backtrace());
-    }
-    size_t i = 0;
-    for (const auto& p : impl->network->named_parameters()) {
-      if (i >= shapes.size() || p.value().sizes().vec() != shapes[i++]) {
-        refuse("parameter " + p.key() + " has another shape");
-      }
-    }
-    if (!torch::equal(offsets, OffsetsTensor(layout))) refuse("it reads other COM samples ahead");
-    first_epoch = epoch.item<int>();
+    first_epoch = ResumeFromCheckpoint(checkpoint, layout, impl.get(), optimizer.get());
     log("resuming from " + checkpoint + " after epoch " + std::to_string(first_epoch));
   }
 
   TrainingResult result;
   result.resumed_from_epoch = first_epoch;
-  // Held-out clips are recorded relative to the folder they were found in, so
-  // the record means the same on any machine.
-  for (const DataClip& c : data.validation) {
-    std::string name = c.path;
-    for (const std::string& folder : options.folders) {
-      const auto rel = std::filesystem::relative(c.path, folder);
-      if (!rel.empty() && rel.native().rfind("..", 0) != 0) {
-        name = rel.string();
-        break;
-      }
-    }
-    result.validation_clips.push_back(name);
-  }
+  result.validation_clips = ValidationClipNames(data, options.folders);
   const long per_epoch = options.samples_per_epoch > 0
                              ? std::min<long>(options.samples_per_epoch, train_samples.size())
                              : static_cast<long>(train_samples.size());
@@ -372,8 +520,8 @@ TrainingResult Train(const TrainingOptions& options) {
   const auto train_start = Clock::now();
   std::unique_ptr<RolloutTracks> tracks;
   std::string recipe_notes;
-  if (kinematic_loss) recipe_notes += ", kinematic losses";
-  if (skate_loss) recipe_notes += ", foot skating loss";
+  if (losses.kinematic()) recipe_notes += ", kinematic losses";
+  if (losses.skate_weight > 0) recipe_notes += ", foot skating loss";
   if (recipe.rollout_from_epoch >= 0) {
     recipe_notes += ", rollout from epoch " + std::to_string(recipe.rollout_from_epoch + 1);
   }
@@ -381,17 +529,7 @@ TrainingResult Train(const TrainingOptions& options) {
   for (int epoch = first_epoch; epoch < recipe.epochs; ++epoch) {
     std::mt19937 rng(options.seed * 1000003u + epoch);
     std::shuffle(train_samples.begin(), train_samples.end(), rng);
-    // Step decay: the last quarter of the epochs at a tenth of the rate.
-    const double rate = epoch >= recipe.epochs * 3 / 4 && recipe.epochs > 1
-                            ? recipe.learning_rate * 0.1
-                            : recipe.learning_rate;
-    for (auto& group : optimizer->param_groups()) {
-      if (recipe.adam) {
-        static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
-      } else {
-        static_cast<torch::optim::SGDOptions&>(group.options()).lr(rate);
-      }
-    }
+    SetLearningRate(recipe, epoch, optimizer.get());
     impl->network->train();
     double loss_sum = 0;
     const bool rollout = recipe.rollout_from_epoch >= 0 && epoch >= recipe.rollout_from_epoch;
@@ -411,60 +549,14 @@ TrainingResult Train(const TrainingOptions& options) {
           std::min<size_t>(per_epoch, begin + std::max(1, options.batch_size - rollout_count));
       cursor = end;
       Batch batch = MakeBatch(layout, data.train, train_samples, begin, end, epoch + 1);
-      if (rollout_count > 0) {
-        Batch r;
-        r.history = torch::empty({rollout_count, layout.history, layout.pose_size()});
-        r.com = torch::empty({rollout_count, layout.com_size()});
-        r.target = torch::empty({rollout_count, layout.output_size()});
-        tracks->WriteSamples(r.history.data_ptr<float>(), r.com.data_ptr<float>(),
-                             r.target.data_ptr<float>());
-        batch.history = torch::cat({batch.history, r.history});
-        batch.com = torch::cat({batch.com, r.com});
-        batch.target = torch::cat({batch.target, r.target});
-      }
+      if (rollout_count > 0) AppendRolloutSamples(layout, tracks.get(), &batch);
       auto h = (batch.history - impl->norm.pose_mean) / impl->norm.pose_std;
       if (recipe.history_noise > 0) h = h + recipe.history_noise * torch::randn_like(h);
       const auto c = (batch.com - impl->norm.com_mean) / impl->norm.com_std;
       const auto t = (batch.target - impl->norm.out_mean) / impl->norm.out_std;
       optimizer->zero_grad();
       const torch::Tensor out = impl->network->forward(h, c);
-      torch::Tensor loss = torch::mse_loss(out, t);
-      if (kinematic_loss) {
-        const torch::Tensor points = rig.Points(out * impl->norm.out_std + impl->norm.out_mean);
-        torch::Tensor target_points;
-        {
-          torch::NoGradGuard no_grad;
-          target_points = rig.Points(batch.target);
-        }
-        const torch::Tensor com_target =
-            batch.com.index({torch::indexing::Slice(), torch::indexing::Slice(0, 3)});
-        const double scale = 1.0 / (kKinematicScale * kKinematicScale);
-        loss = loss +
-               recipe.position_weight * scale * (points - target_points).pow(2).sum(-1).mean() +
-               recipe.com_weight * scale *
-                   (rig.CenterOfMass(points) - com_target).pow(2).sum(-1).mean();
-        if (skate_loss) {
-          // Foot skating (TrainingOptions::skate_loss_weight). Both poses are
-          // in the body frame of the last history frame.
-          torch::Tensor previous;
-          {
-            torch::NoGradGuard no_grad;
-            previous = rig.Points(batch.history.select(1, layout.history - 1));
-          }
-          using torch::indexing::Slice;
-          const int p = layout.pose_size();
-          const torch::Tensor planted = batch.target.index({Slice(), Slice(p, p + 2)});  // [B, 2]
-          const torch::Tensor feet = torch::tensor(
-              {kLeftFoot, kRightFoot, kRigJointCount + kLeftFoot, kRigJointCount + kRightFoot});
-          const torch::Tensor slide =
-              (points.index_select(1, feet) - previous.index_select(1, feet))
-                  .index({Slice(), Slice(), Slice(0, 2)})
-                  .pow(2)
-                  .sum(-1);  // [B, 4]: ankles, then toes
-          loss = loss + options.skate_loss_weight * scale *
-                            (slide * planted.repeat({1, 2})).sum(-1).mean();
-        }
-      }
+      const torch::Tensor loss = BatchLoss(losses, layout, *impl, batch, out, t);
       loss.backward();
       optimizer->step();
       if (rollout_count > 0) {
@@ -500,30 +592,9 @@ TrainingResult Train(const TrainingOptions& options) {
         FormatSeconds(elapsed / (epoch + 1 - first_epoch) * (recipe.epochs - epoch - 1)) + " left");
 
     // The model after every epoch, and the resumable state.
-    impl->training = {
-        {"summary", "trained " + std::to_string(epoch + 1) + " epochs on " +
-                        std::to_string(data.train.size()) + " clips" + recipe_notes +
-                        ", validation loss " + std::to_string(result.final_validation_loss)},
-        {"epochs", epoch + 1},
-        {"seed", options.seed},
-        {"kinematic_loss", kinematic_loss},
-        {"skate_loss_weight", skate_loss ? options.skate_loss_weight : 0.0},
-        {"crouch_variants", options.crouch_variants},
-        {"rollout_from_epoch", recipe.rollout_from_epoch < 0 ? -1 : recipe.rollout_from_epoch + 1},
-        {"threads", options.threads},
-        {"train_loss", result.final_train_loss},
-        {"validation_loss", result.final_validation_loss},
-        {"validation_com_cm", result.final_validation_com_cm},
-        {"validation_clips", result.validation_clips},
-        {"standing_height", standing_height}};
-    torch::serialize::OutputArchive archive;
-    impl->network->save(archive);
-    torch::serialize::OutputArchive optimizer_archive;
-    optimizer->save(optimizer_archive);
-    archive.write("optimizer", optimizer_archive);
-    archive.write("epoch", torch::tensor(epoch + 1));
-    archive.write("com_offsets", OffsetsTensor(layout));
-    archive.save_to(checkpoint);
+    impl->training = TrainingRecord(options, recipe, data, losses, epoch + 1, recipe_notes, result,
+                                    standing_height);
+    SaveCheckpoint(checkpoint, layout, epoch + 1, *impl, *optimizer);
     impl->ToModel()->Save(options.output);
   }
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();

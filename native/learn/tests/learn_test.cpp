@@ -439,6 +439,7 @@ TrainingOptions TinyTraining(const std::string& name, int epochs) {
   options.batch_size = 64;
   options.threads = 1;
   options.quiet = true;
+  SetUpTrainingProcess(options.threads);
   return options;
 }
 
@@ -469,6 +470,19 @@ TEST(Training, IsDeterministicForASeedAndThreadCount) {
   options.seed = 2;
   options.output = TempPath("det_c.pmdl").string();
   EXPECT_NE(Train(options).final_train_loss, a.final_train_loss) << "the seed must matter";
+}
+
+TEST(Training, RefusesToRunOnAnotherThreadCountThanItRecords) {
+  // The thread count is a process setting (SetUpTrainingProcess, made by the
+  // CLI); a model recording 2 threads must not have been trained on 1.
+  TrainingOptions options = TinyTraining("threads.pmdl", 1);
+  options.threads = 2;
+  try {
+    Train(options);
+    FAIL() << "trained on 1 thread with options.threads = 2";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("SetUpTrainingProcess"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Training, RolloutEpochsTrainAndStayFinite) {

@@ -52,9 +52,17 @@ struct TrainingResult {
   std::vector<std::string> validation_clips;
 };
 
+// The process-wide settings training wants, made once by the program before
+// Train (the `poise train` command does): LibTorch's intra-op threads
+// (`threads`, at least 1) and, with glibc, malloc thresholds that keep the
+// batches' large blocks in the heap.
+void SetUpTrainingProcess(int threads);
+
 // Trains and writes the model (after every epoch, so an interrupted run keeps
 // its last epoch; with resume, continues from OUTPUT.ckpt). Deterministic for
-// a given seed and thread count. Throws std::runtime_error with a reason.
+// a given seed and thread count. Throws std::runtime_error with a reason, and
+// std::logic_error when LibTorch does not run options.threads threads (call
+// SetUpTrainingProcess first).
 TrainingResult Train(const TrainingOptions& options);
 
 }  // namespace poise
