@@ -35,6 +35,9 @@ def add_target_bounds(parser):
     """The bounds target_measures.measure_bake() asserts, as options (the
     issue 20 figures), and --figures to keep what it measured."""
     parser.add_argument("--joints-cm", type=float, default=2.0)
+    # The same figure for the limbs with their lengths left out
+    # (target_measures.limbs_on_rig): the arms', and the legs' too with --no-replant.
+    parser.add_argument("--limbs-cm", type=float, default=2.0)
     parser.add_argument("--skate-margin-cm-s", type=float, default=2.0)
     parser.add_argument("--com-cm", type=float, default=3.0)
     # A flip (a quaternion's sign or an Euler angle wrapping, a bone turning

@@ -4,6 +4,9 @@ Blender evaluates (pose bones after frame_set), independently of the core:
 - joints: the mapped bones' world heads, brought back to the Poise rig's
   size (the inverse of the bake's root scaling, about the same ground point)
   against the Poise rig's joints: mean distance;
+- limbs: the same with the proportions left out, for the arms and legs: the
+  rig's elbows, wrists, knees and ankles where the target's limb bones would
+  put them at the rig's lengths (limbs_on_rig);
 - flips: per mapped bone, how far its world rotation turns from one half
   frame to the next (between keys, where a quaternion of the wrong sign or
   an Euler angle wrapping round turns a bone the long way), against how far
@@ -173,6 +176,39 @@ def leg_length(obj, joints):
     return total / 2
 
 
+# The limbs, each from the joint it hangs from: (root, middle, end).
+LIMBS = tuple(tuple(rig_math.JOINTS.index(side + j) for j in chain)
+              for side in ("Left", "Right")
+              for chain in (("Arm", "ForeArm", "Hand"), ("UpLeg", "Leg", "Foot")))
+
+# limbs_on_rig's columns: elbow, wrist, knee, ankle, then the right side's.
+ARM_POINTS, LEG_POINTS = [0, 1, 4, 5], [2, 3, 6, 7]
+
+
+def limbs_on_rig(heads, rig_heads, rig):
+    """The measure that leaves both bodies' proportions out, for the limbs:
+    (N, 8) cm from the rig's elbows, wrists, knees and ankles to where they
+    would be with the target's upper and lower limbs pointing as they do,
+    each at the rig's length and hung from the rig's shoulder or hip joint.
+    The transfer turns each limb bone so that it points where the rig's
+    bone points at the rig's rest (target_binding.h: the smallest swing onto
+    the rig's direction), then as the rig joint turns, so a perfect transfer
+    reads 0 whatever the lengths: what shows is a limb turned otherwise
+    (rolls, rotation modes, locked channels, constraints) and the legs'
+    re-planting IK. The torso, whose joints sit where each body's anatomy
+    puts them, is left out (the joints and COM figures see it)."""
+    rest = np.array([np.array(rig.data.bones[j].head_local) for j in rig_math.JOINTS])
+    errors = []
+    for root, middle, end in LIMBS:
+        reached = rig_heads[:, root]
+        for a, b in ((root, middle), (middle, end)):
+            direction = heads[:, b] - heads[:, a]
+            direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+            reached = reached + np.linalg.norm(rest[b] - rest[a]) * direction
+            errors.append(np.linalg.norm(reached - rig_heads[:, b], axis=1))
+    return np.stack(errors, axis=1) * 100
+
+
 def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=None,
                  label=None, centred=False):
     """Prints and checks the measures of one target bake (`result` from
@@ -210,6 +246,9 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
                                    - (about - about.mean(axis=1, keepdims=True)), axis=2) * 100
     joint_error = centred_error if centred else raw_error
     worst = np.unravel_index(joint_error.argmax(), joint_error.shape)
+    limb_error = limbs_on_rig(heads, rig_heads, rig)
+    limb_worst = np.unravel_index(limb_error.argmax(), limb_error.shape)
+    limb_points = [rig_math.JOINTS[joint] for limb in LIMBS for joint in limb[1:]]
 
     turn = np.abs(turn_degrees(half_rotations) - turn_degrees(rig_half_rotations))
     turn_worst = np.unravel_index(turn.argmax(), turn.shape)
@@ -233,6 +272,10 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
         "joints_centred_mean_cm": float(centred_error.mean()), "centred": centred,
         "joints_per_joint_cm": {j: float(joint_error[:, k].mean()) for k, j in enumerate(names)},
         "worst_joint": "%s frame %d" % (names[worst[1]], frames[worst[0]]),
+        "limbs_mean_cm": float(limb_error.mean()), "limbs_max_cm": float(limb_error.max()),
+        "arms_mean_cm": float(limb_error[:, ARM_POINTS].mean()),
+        "legs_mean_cm": float(limb_error[:, LEG_POINTS].mean()),
+        "limbs_worst": "%s frame %d" % (limb_points[limb_worst[1]], frames[limb_worst[0]]),
         "turn_diff_max_deg": float(turn.max()),
         "turn_worst": "%s frame %.1f" % (names[turn_worst[1]], halves[turn_worst[0]]),
         "turn_max_deg": float(turn_degrees(rotations).max()),
@@ -243,6 +286,10 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
         "replanted_frames": info["corrected_frames"],
         "replant_max_cm": info["max_correction_m"] * 100,
     }
+    print("%s: limbs pointing as the target's, at the rig's lengths: %.2f cm from the rig's "
+          "joints, mean (arms %.2f, legs %.2f), %.2f max (%s)"
+          % (label, figures["limbs_mean_cm"], figures["arms_mean_cm"], figures["legs_mean_cm"],
+             figures["limbs_max_cm"], figures["limbs_worst"]))
     print("%s (%s): joints %.2f cm mean%s, %.2f max (%s); turns within %.2f deg of the rig's "
           "(%s; largest turn %.1f deg/frame); skating %.2f cm/s (rig %.2f); COM %.2f cm mean, "
           "%.2f max; scale %.4f; root motion %s; %d bones keyed; feet re-planted on %d frames, "
@@ -261,6 +308,16 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
     support.check(figures["joints_mean_cm"] <= args.joints_cm,
                   "%s: mapped joints %.2f cm from the rig's on average (bound %.1f; worst %s)"
                   % (label, figures["joints_mean_cm"], args.joints_cm, figures["worst_joint"]))
+    # The legs are re-planted by IK, which bends them otherwise than the
+    # rig's wherever the two bodies' hips and leg proportions differ
+    # (measured: 0.00 cm without re-planting, 2.8-6.1 with it on the
+    # captured skeletons): their figure holds only without it.
+    limbs = "limbs" if args.no_replant else "arms"
+    support.check(figures[limbs + "_mean_cm"] <= args.limbs_cm,
+                  "%s: the %s, pointing as the target's at the rig's lengths, are %.2f cm "
+                  "from the rig's joints on average (bound %.1f; worst %s)"
+                  % (label, limbs, figures[limbs + "_mean_cm"], args.limbs_cm,
+                     figures["limbs_worst"]))
     support.check(figures["turn_diff_max_deg"] <= args.turn_deg,
                   "%s: a bone turns %.1f deg more or less than its rig joint in one frame (%s): "
                   "a flip" % (label, figures["turn_diff_max_deg"], figures["turn_worst"]))
