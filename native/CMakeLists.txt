@@ -41,6 +41,7 @@ add_library(poise_core STATIC
   src/motion/gait_phase.cpp
   src/motion/keyed_path.cpp
   src/motion/leg_ik.cpp
+  src/motion/bake.cpp
   src/motion/motion_generator.cpp
   src/motion/seam_blend.cpp
   # target/ (uses rig/, io/)

@@ -62,7 +62,7 @@ class BakeJob:
     start: int               # first scene frame baked
     end: int                 # last scene frame baked
     count: int               # scene frames baked (end - start + 1)
-    count30: int             # 30 fps samples generated (rig_math.frame_count_at)
+    count30: int             # 30 fps samples generated (_poise.frame_count_at, covering)
     matrix: object           # the armature's world matrix (4, 4)
     path_world: object       # (count30, 3) the empty's path, world
     com_world: object        # (count30, 3) the COM followed (eased in from a continued action)
@@ -71,7 +71,6 @@ class BakeJob:
     seed_root: object        # history to start from (Start: Current action), or None
     seed_rot: object
     earlier: object          # the continued action's earlier frames, or None
-    foot_locking: bool       # the foot-lock experiment
     done: int = 0            # 30 fps samples generated so far (any thread)
     result: dict = None      # what _poise.generate returned
     _cancel: bool = dataclasses.field(default=False, repr=False)
@@ -104,7 +103,7 @@ class BakeJob:
         try:
             self.result = native_module.generate(
                 self.model, self.com30, self.seed_root, self.seed_rot, progress=callback,
-                foot_locking=self.foot_locking, headings=self.headings)
+                headings=self.headings)
         except native_module.GenerationCancelled as e:
             raise BakeCancelled("Bake cancelled; the scene is unchanged") from e
         except RuntimeError as e:
@@ -121,14 +120,14 @@ def progress_text(job):
 
 
 def bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,
-         frame_end=None, foot_locking=False, report=scene_rig.print_report):
+         frame_end=None, report=scene_rig.print_report):
     """Bakes the COM empty's path into a new action on the armature.
 
     armature: the rig (default: from the active armature or COM empty).
     frame_start/frame_end: inclusive scene frames (default: the scene range).
     Returns a dict of what happened (also stored on armature.poise)."""
     job = prepare_bake(context, armature, model_path, start_pose, frame_start, frame_end,
-                       foot_locking, report)
+                       report)
     generate_with_progress(context, job)
     return finish_bake(context, job, report)
 
@@ -145,7 +144,7 @@ def generate_with_progress(context, job):
 
 
 def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', frame_start=None,
-                 frame_end=None, foot_locking=False, report=scene_rig.print_report):
+                 frame_end=None, report=scene_rig.print_report):
     """Reads and checks everything a bake needs from the scene (raises
     PoiseError saying what is wrong); changes nothing. Returns a BakeJob."""
     t0 = time.perf_counter()
@@ -182,7 +181,8 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
 
     # The COM path at 30 fps, in armature space (the generator's world).
     fps = scene_rig.scene_fps(scene)
-    count30 = rig_math.frame_count_at(fps, count, RIG_FPS)
+    # The rounding rule is the core's (resample.h FrameCountAt).
+    count30 = module.frame_count_at(count, fps, RIG_FPS, covering=True)
     frames30 = start + np.arange(count30) * fps / RIG_FPS
     matrix = scene_rig._matrix(armature)
     check_com_keys(empty)
@@ -207,8 +207,7 @@ def prepare_bake(context, armature=None, model_path="", start_pose='STANDING', f
     return BakeJob(t0=t0, armature=armature, empty=empty, rest=rest, model=model, fps=fps,
                    start=start, end=end, count=count, count30=count30, matrix=matrix,
                    path_world=path_world, com_world=com_world, com30=com30, headings=headings,
-                   seed_root=seed_root, seed_rot=seed_rot, earlier=earlier,
-                   foot_locking=foot_locking)
+                   seed_root=seed_root, seed_rot=seed_rot, earlier=earlier)
 
 
 def _followed_path(scene, job, frames):

@@ -5,14 +5,14 @@ or given) and retargets it onto the rig's 15 joints at 30 fps; the clip
 becomes a new armature with an action at the scene's frame rate, its feet
 on the floor unless asked otherwise.
 
-May use: models, scene_rig, action_io, rig_armature, rig_math and bpy; never
+May use: models, scene_rig, action_io, rig_armature and bpy; never
 the bake or Extract COM.
 """
 
 import bpy
 import numpy as np
 
-from . import action_io, models, rig_armature, rig_math, scene_rig
+from . import action_io, models, rig_armature, scene_rig
 from .rig_armature import PoiseError
 from .rig_math import RIG_FPS
 
@@ -38,8 +38,8 @@ def import_bvh(context, filepath, source_units='AUTO', map_path="", update_scene
     fps = scene_rig.scene_fps(scene)
     count30 = len(clip["root"])
     start = scene.frame_start
-    count = rig_math.frame_count_at(RIG_FPS, count30, fps) if abs(fps - RIG_FPS) > 1e-9 \
-        else count30
+    count = module.frame_count_at(count30, RIG_FPS, fps, covering=True) \
+        if abs(fps - RIG_FPS) > 1e-9 else count30
     frames = start + np.arange(count, dtype=float)
     root, rotations = clip["root"], clip["rotations"]
     if count != count30 or abs(fps - RIG_FPS) > 1e-9:

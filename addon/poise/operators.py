@@ -102,7 +102,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         if not s["use_scene_range"]:
             start, end = s["frame_start"], s["frame_end"]
         return dict(model_path=s["model_path"], start_pose=s["start_pose"], frame_start=start,
-                    frame_end=end, foot_locking=s["foot_locking"])
+                    frame_end=end)
 
     def _target(self, context):
         if self.properties.is_property_set("target"):

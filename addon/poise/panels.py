@@ -39,7 +39,6 @@ class POISE_PT_main(bpy.types.Panel):
         if not settings.model_path:
             box.label(text="Empty: the shipped model")
         box.prop(settings, "start_pose", text="Start")
-        box.prop(settings, "foot_locking", text="Foot lock (test)")
         box.prop(settings, "use_scene_range")
         if not settings.use_scene_range:
             # One a line: in a row of two, "Start" is cut to "Star".

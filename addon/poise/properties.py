@@ -71,14 +71,9 @@ class BakeSettings:
                                   description="Bake the scene's frame range")
     frame_start: IntProperty(name="Start", default=1, min=0, options={'SKIP_SAVE'})
     frame_end: IntProperty(name="End", default=250, min=0, options={'SKIP_SAVE'})
-    foot_locking: BoolProperty(name="Foot locking (experimental)", default=False,
-                               options={'SKIP_SAVE'},
-                               description="Pin planted feet with leg IK (models that predict "
-                               "contacts); measured to add jitter so far, see docs/results.md")
 
 
-BAKE_SETTINGS = ("model_path", "start_pose", "use_scene_range", "frame_start", "frame_end",
-                 "foot_locking")
+BAKE_SETTINGS = ("model_path", "start_pose", "use_scene_range", "frame_start", "frame_end")
 
 
 class PoiseSceneSettings(BakeSettings, bpy.types.PropertyGroup):

@@ -2,9 +2,11 @@
 
 No bpy here: these run the same in tests outside Blender. The tables mirror
 native/include/poise/rig/rig.h (a blend test checks them against `_poise`).
+They are written here rather than read from `_poise` because the add-on must
+register, draw its panel and say how to build the native module when that
+module is missing or built for another Python (native.py), and the Target
+panel (target_ui.py) and the bone map read these tables when they are imported.
 """
-
-import math
 
 import numpy as np
 
@@ -102,10 +104,3 @@ def make_continuous(q):
         flip = np.sum(q[f] * q[f - 1], axis=-1) < 0.0
         q[f][flip] *= -1.0
     return q
-
-
-def frame_count_at(fps_from, count, fps_to):
-    """Samples at fps_to that cover `count` samples at fps_from (the last one
-    may lie up to one sample past the end)."""
-    duration = (count - 1) / fps_from
-    return int(math.ceil(duration * fps_to - 1e-6)) + 1

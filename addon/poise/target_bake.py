@@ -355,11 +355,11 @@ def _mode_name(channels):
 
 
 def bake(context, target="", armature=None, model_path="", start_pose='STANDING',
-         frame_start=None, frame_end=None, foot_locking=False, report=print_report):
+         frame_start=None, frame_end=None, report=print_report):
     """bake.bake, with the motion also put on `target` (an armature's name;
     '' or the rig's name: the rig only)."""
     job = prepare_bake(context, armature, model_path, start_pose, frame_start, frame_end,
-                       foot_locking, report)
+                       report)
     plan = prepare(context, target, job, report)
     generate_with_progress(context, job)
     return finish(context, job, plan, report)

@@ -121,10 +121,11 @@ void EvaluatePathsMode(const EvalArgs& args, const std::shared_ptr<const Model>&
              reference, planted))
       scores.push_back(s);
     GeneratorOptions low = base;
-    low.hold_low_frequency_com = !base.hold_low_frequency_com;
+    low.experiments.hold_low_frequency_com = !base.experiments.hold_low_frequency_com;
     for (const PathScore& s : EvaluatePathSuite(
-             model, name + (low.hold_low_frequency_com ? " low-frequency COM" : " hard COM"), suite,
-             reference, low))
+             model,
+             name + (low.experiments.hold_low_frequency_com ? " low-frequency COM" : " hard COM"),
+             suite, reference, low))
       scores.push_back(s);
   }
   if (args.network_facing) {
@@ -164,7 +165,7 @@ void EvaluateClipsMode(const EvalArgs& args, const std::shared_ptr<const Model>&
   if (args.ablations) {
     // Each ablation changes one thing of what the first method runs.
     GeneratorOptions lock = base;
-    lock.foot_locking = true;
+    lock.experiments.foot_locking = true;
     methods.push_back(MakeModelMethod(model, methods[0]->name() + " +foot-lock", lock));
     GeneratorOptions raw = base;
     raw.com_correction = 0;
@@ -180,7 +181,7 @@ void EvaluateClipsMode(const EvalArgs& args, const std::shared_ptr<const Model>&
         model, methods[0]->name() + (planted.foot_planting ? " +foot-plant" : " no foot-plant"),
         planted));
     GeneratorOptions fed_back = base;
-    fed_back.constrain_history = true;
+    fed_back.experiments.constrain_history = true;
     methods.push_back(
         MakeModelMethod(model, methods[0]->name() + " constrained history", fed_back));
   }

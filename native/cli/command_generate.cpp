@@ -5,8 +5,7 @@
 #include "default_model.h"
 #include "poise/io/rig_bvh.h"
 #include "poise/measure/gait_metrics.h"
-#include "poise/measure/motion_metrics.h"
-#include "poise/motion/motion_generator.h"
+#include "poise/motion/bake.h"
 #include "poise/rig/center_of_mass.h"
 #include "poise/rig/clip_ops.h"
 #include "poise/target/target_bvh.h"
@@ -48,7 +47,6 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
   struct Args {
     std::string com, output, model, seed, teacher, units = "cm";
     std::string target, map, target_units;
-    bool foot_locking = false;
     bool foot_planting = GeneratorOptions().foot_planting;
     bool footsteps = GeneratorOptions().footsteps;
     double smoothing = GeneratorOptions().smoothing_frames;
@@ -92,8 +90,6 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
         return ParseLengthUnit(text) ? std::string() : "expected m, cm, mm, in or cmu";
       })
       ->needs(target);
-  app->add_flag("--foot-locking", a->foot_locking,
-                "pin planted feet with leg IK (experimental: see docs/results.md)");
   app->add_flag("--foot-planting,!--no-foot-planting", a->foot_planting,
                 "with --no-footsteps: hold feet in contact with the floor still, afterwards (on "
                 "by default; --no-foot-planting turns it off)");
@@ -110,59 +106,53 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
              Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
          const ComCsv csv = ReadComCsv(a->com);
          const std::vector<Eigen::Vector3d>& com = csv.com;
-         GeneratorOptions options;
-         options.foot_locking = a->foot_locking;
-         options.smoothing_frames = a->smoothing;
-         options.foot_planting = a->foot_planting;
-         options.footsteps = a->footsteps;
-         RigClip out;
-         out.skeleton = model->skeleton();
-         GeneratorStats stats;
+         BakeRequest request;
+         request.com_path = csv.com;
+         request.headings = csv.headings;
+         request.options.smoothing_frames = a->smoothing;
+         request.options.foot_planting = a->foot_planting;
+         request.options.footsteps = a->footsteps;
          // A --teacher or --seed clip, twist-free and on the model's
          // body, as the data set reads clips (clip_ops.h).
          const auto on_model_body = [&model](const std::string& path) {
            return ConformToSkeleton(WithoutTwist(LoadRigClip(path).clip), model->skeleton());
          };
          if (!a->teacher.empty()) {
-           out.poses =
-               GenerateTeacherForced(model, com, on_model_body(a->teacher).poses, options, &stats);
-         } else {
-           std::vector<RigPose> seed;
-           if (!a->seed.empty()) {
-             const RigClip seed_clip = on_model_body(a->seed);
-             const int h = std::min(model->history(), seed_clip.frame_count());
-             seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
-             // The seed leads into the path: its last frame is the one just
-             // before the path's first. A seed that ends elsewhere would make
-             // the body jump there in one frame.
-             const double gap = (CenterOfMass(model->skeleton(), seed.back()) - com.front()).norm();
-             const double reach = GeneratorOptions().max_com_speed / RigClip::kFps + 0.05;
-             if (gap > reach) {
-               throw std::runtime_error(
-                   a->seed + ": the seed's frame " + std::to_string(h - 1) + " has its COM " +
-                   std::to_string(gap) + " m from the COM path's first sample (at most " +
-                   std::to_string(reach) +
-                   " m: one frame's travel); pass a seed that ends where "
-                   "the path starts (its first " +
-                   std::to_string(model->history()) +
-                   " frames lead into frame 0 of the path), or generate without --seed");
-             }
+           request.teacher = on_model_body(a->teacher).poses;
+         } else if (!a->seed.empty()) {
+           const RigClip seed_clip = on_model_body(a->seed);
+           const int h = std::min(model->history(), seed_clip.frame_count());
+           request.seed.assign(seed_clip.poses.begin(), seed_clip.poses.begin() + h);
+           // The seed leads into the path: its last frame is the one just
+           // before the path's first. A seed that ends elsewhere would make
+           // the body jump there in one frame.
+           const double gap =
+               (CenterOfMass(model->skeleton(), request.seed.back()) - csv.com.front()).norm();
+           const double reach = GeneratorOptions().max_com_speed / RigClip::kFps + 0.05;
+           if (gap > reach) {
+             throw std::runtime_error(
+                 a->seed + ": the seed's frame " + std::to_string(h - 1) + " has its COM " +
+                 std::to_string(gap) + " m from the COM path's first sample (at most " +
+                 std::to_string(reach) +
+                 " m: one frame's travel); pass a seed that ends where "
+                 "the path starts (its first " +
+                 std::to_string(model->history()) +
+                 " frames lead into frame 0 of the path), or generate without --seed");
            }
-           out.poses = GenerateMotion(model, com, csv.headings, seed, options, {}, &stats);
          }
+         const BakeResult bake = Bake(model, request);
          if (a->target.empty()) {
-           WriteBvh(RigClipToBvh(out, *ParseLengthUnit(a->units)), a->output);
+           WriteBvh(RigClipToBvh(bake.clip, *ParseLengthUnit(a->units)), a->output);
          } else {
-           WriteOnTarget(out, stats.planted, a->target, a->map, a->target_units, a->output);
+           WriteOnTarget(bake.clip, bake.contacts, a->target, a->map, a->target_units, a->output);
          }
-         double mean = 0, max = 0;
-         ComTrackingError(out, com, &mean, &max);
-         const GaitMeasures gait = MeasureGait(out);
-         std::cerr << "wrote " << a->output << ": " << out.frame_count()
-                   << " frames; COM tracking mean " << mean * 100 << " cm, max " << max * 100
-                   << " cm; foot skating " << gait.skating_cm_s << " cm/s over contact frames, "
-                   << gait.contact_onsets << " steps (" << gait.steps_per_m
-                   << " per metre), swing clearance " << gait.swing_clearance_cm
+         const GaitMeasures& gait = bake.gait;
+         const GeneratorStats& stats = bake.stats;
+         std::cerr << "wrote " << a->output << ": " << bake.clip.frame_count()
+                   << " frames; COM tracking mean " << bake.com_error_mean_m * 100 << " cm, max "
+                   << bake.com_error_max_m * 100 << " cm; foot skating " << gait.skating_cm_s
+                   << " cm/s over contact frames, " << gait.contact_onsets << " steps ("
+                   << gait.steps_per_m << " per metre), swing clearance " << gait.swing_clearance_cm
                    << " cm, lowest foot " << gait.lowest_foot_cm << " cm; "
                    << (csv.headings.empty() ? "facing its travel"
                                             : "facing from the heading column")

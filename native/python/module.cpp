@@ -28,6 +28,7 @@
 #include "poise/io/units.h"
 #include "poise/measure/gait_metrics.h"
 #include "poise/measure/gait_reference.h"
+#include "poise/motion/bake.h"
 #include "poise/motion/com_constraint.h"
 #include "poise/motion/motion_generator.h"
 #include "poise/net/model.h"
@@ -221,7 +222,7 @@ py::array_t<bool> ContactsArray(const std::vector<std::array<bool, 2>>& contacts
 
 py::dict Generate(
     const std::shared_ptr<Model>& model, const Array& com, const std::optional<Array>& seed_root,
-    const std::optional<Array>& seed_rotations, const py::object& progress, bool foot_locking,
+    const std::optional<Array>& seed_rotations, const py::object& progress,
     const std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>>&
         headings_in) {
   if (!model) throw std::invalid_argument("model: expected a poise Model, got None");
@@ -254,43 +255,44 @@ py::dict Generate(
       headings.push_back(h(f));
     }
   }
-  GeneratorOptions options;
-  options.foot_locking = foot_locking;
-  GeneratorStats stats;
-  std::vector<RigPose> poses;
+  BakeRequest request;
+  request.com_path = std::move(com_path);
+  request.headings = std::move(headings);
+  request.seed = std::move(seed);
+  BakeResult result;
   {
     // The generator runs without the GIL; the progress callback takes it back.
     // Only an explicit False cancels: a callback that returns None (prints,
     // updates a progress bar) goes on.
-    std::function<bool(int, int)> callback;
     if (!progress.is_none()) {
       if (!PyCallable_Check(progress.ptr())) {
         throw std::invalid_argument("progress: expected a callable progress(done, total), got " +
                                     std::string(py::str(py::type::of(progress).attr("__name__"))));
       }
-      callback = [&progress](int done, int total) {
+      request.progress = [&progress](int done, int total) {
         py::gil_scoped_acquire gil;
-        const py::object result = progress(done, total);
-        return result.is_none() || static_cast<bool>(py::bool_(result));
+        const py::object answer = progress(done, total);
+        return answer.is_none() || static_cast<bool>(py::bool_(answer));
       };
     }
     py::gil_scoped_release release;
-    poses = GenerateMotion(model, com_path, headings, seed, options, callback, &stats);
+    result = Bake(model, request);
   }
-  auto [root, rotations] = PosesToArrays(poses);
-  const RigClip clip{model->skeleton(), poses};
+  auto [root, rotations] = PosesToArrays(result.clip.poses);
   py::dict out;
   out["root"] = root;
   out["rotations"] = rotations;
   // The contacts the bake held (GeneratorStats::planted, contacts.h).
-  out["contacts"] = ContactsArray(stats.planted);
+  out["contacts"] = ContactsArray(result.contacts);
   // 30 fps frames where a foot that should stand could not reach the floor.
-  out["unreached_frames"] = stats.unreached_frames;
-  py::dict gait = GaitDict(MeasureGait(clip));
-  gait["moving_speed_m_s"] = MovingSpeed(com_path);  // of the path asked for
+  out["unreached_frames"] = result.stats.unreached_frames;
+  py::dict gait = GaitDict(result.gait);
+  gait["moving_speed_m_s"] = result.moving_speed_m_s;  // of the path asked for
   out["gait"] = gait;
-  out["clamped_com_frames"] = stats.clamped_com_frames;
-  out["non_finite_frames"] = stats.non_finite_frames;
+  out["com_error_mean_m"] = result.com_error_mean_m;
+  out["com_error_max_m"] = result.com_error_max_m;
+  out["clamped_com_frames"] = result.stats.clamped_com_frames;
+  out["non_finite_frames"] = result.stats.non_finite_frames;
   return out;
 }
 
@@ -463,7 +465,7 @@ PYBIND11_MODULE(_poise, m) {
 
   m.def("generate", &Generate, py::arg("model"), py::arg("com"), py::arg("seed_root") = py::none(),
         py::arg("seed_rotations") = py::none(), py::arg("progress") = py::none(),
-        py::arg("foot_locking") = false, py::arg("headings") = py::none(),
+        py::arg("headings") = py::none(),
         "Generates one pose per COM sample (30 fps).\n\n"
         "com: (N, 3). seed_root (M, 3) and seed_rotations (M, 15, 4): the starting history\n"
         "(default: standing under com[0]). headings (N,): the facing, radians about Z, 0\n"
@@ -471,8 +473,8 @@ PYBIND11_MODULE(_poise, m) {
         "cancels (raises _poise.GenerationCancelled, a RuntimeError). Returns dict(root (N, 3), "
         "rotations\n"
         "(N, 15, 4), contacts (N, 2) bool, gait (dict of the gait measures and the path's\n"
-        "moving_speed_m_s),\n"
-        "clamped_com_frames, non_finite_frames).");
+        "moving_speed_m_s), com_error_mean_m and com_error_max_m (the COM against com),\n"
+        "unreached_frames, clamped_com_frames, non_finite_frames): motion/bake.h Bake.");
   m.def(
       "lift_feet_onto_floor",
       [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
@@ -554,6 +556,20 @@ PYBIND11_MODULE(_poise, m) {
       py::arg("rest_offsets"), py::arg("end_offsets"), py::arg("root"), py::arg("rotations"),
       "The facing per frame (N,): the Hips heading, radians about Z (0 facing -Y), smoothed\n"
       "over about 0.5 s at 30 fps, unwrapped (what the model learned as facing).");
+  m.def(
+      "frame_count_at",
+      [](int count, double from_fps, double to_fps, bool covering) {
+        if (!(from_fps > 0) || !(to_fps > 0)) {
+          throw std::invalid_argument("frame_count_at: frame rates must be positive, got " +
+                                      std::to_string(from_fps) + " and " + std::to_string(to_fps));
+        }
+        return FrameCountAt(count, from_fps, to_fps,
+                            covering ? FrameSpan::kCovering : FrameSpan::kWithin);
+      },
+      py::arg("count"), py::arg("from_fps"), py::arg("to_fps"), py::arg("covering"),
+      "Frames at to_fps of a clip of `count` frames at from_fps (resample.h FrameCountAt):\n"
+      "covering=True: they reach its last frame (the last up to one frame past it), as a\n"
+      "bake samples its path; False: those at or before it, as a capture is read.");
   m.def(
       "resample",
       [](const Array& root, const Array& rotations, const Array& times) {

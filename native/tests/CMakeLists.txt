@@ -49,6 +49,10 @@ poise_core_test(motion_generator_test motion_generator_test.cpp)
 target_compile_definitions(motion_generator_test PRIVATE
   POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
 
+poise_core_test(bake_test bake_test.cpp)
+target_compile_definitions(bake_test PRIVATE
+  POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
+
 poise_core_test(no_allocation_test no_allocation_test.cpp)
 target_compile_definitions(no_allocation_test PRIVATE
   POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")

@@ -45,5 +45,20 @@ TEST(SamplePosesAt, TakesTheShortWayRoundAndRefusesBadInput) {
   EXPECT_THROW(SamplePosesAt(poses, {0.0, NAN}), std::invalid_argument);
 }
 
+TEST(FrameCountAt, WithinStopsAtTheLastFrameAndCoveringReachesIt) {
+  // 250 frames at 24 fps last 249 / 24 = 10.375 s: 311.25 frames at 30 fps.
+  EXPECT_EQ(FrameCountAt(250, 24, 30, FrameSpan::kWithin), 312);    // up to 10.3667 s
+  EXPECT_EQ(FrameCountAt(250, 24, 30, FrameSpan::kCovering), 313);  // up to 10.4 s
+  // On a frame (within 1e-6 of one) both are the same: 10 s at 120 and 30 fps.
+  EXPECT_EQ(FrameCountAt(1201, 120, 30, FrameSpan::kWithin), 301);
+  EXPECT_EQ(FrameCountAt(1201, 120, 30, FrameSpan::kCovering), 301);
+  EXPECT_EQ(FrameCountOver(10.0 - 1e-9, 30, FrameSpan::kWithin), 301);
+  EXPECT_EQ(FrameCountOver(10.0 + 1e-9, 30, FrameSpan::kCovering), 301);
+  EXPECT_EQ(FrameCountAt(1, 24, 30, FrameSpan::kCovering), 1);
+  EXPECT_EQ(FrameCountAt(0, 24, 30, FrameSpan::kWithin), 0);
+  // ResamplePoses keeps the frames within.
+  EXPECT_EQ(ResamplePoses(std::vector<RigPose>(250), 24, 30).size(), 312u);
+}
+
 }  // namespace
 }  // namespace poise

@@ -3,18 +3,14 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <stdexcept>
+#include <string>
 
 #include "poise/rig/center_of_mass.h"
 #include "poise/rig/kinematics.h"
 
 namespace poise {
 namespace {
-
-std::vector<RigGlobalPose> Globals(const RigClip& clip) {
-  std::vector<RigGlobalPose> g(clip.poses.size());
-  for (size_t f = 0; f < g.size(); ++f) ForwardKinematics(clip.skeleton, clip.poses[f], &g[f]);
-  return g;
-}
 
 double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
@@ -37,7 +33,7 @@ std::vector<std::array<bool, 2>> ContactsOf(const std::vector<RigGlobalPose>& g,
 }  // namespace
 
 std::vector<std::array<bool, 2>> GaitContacts(const RigClip& clip, double floor) {
-  return ContactsOf(Globals(clip), floor);
+  return ContactsOf(PosedTrack(clip), floor);
 }
 
 double FootSkatingCmS(const std::vector<std::array<GaitFootPoints, 2>>& feet, double floor) {
@@ -67,15 +63,22 @@ double FootSkatingCmS(const std::vector<std::array<GaitFootPoints, 2>>& feet, do
 
 GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>* com_in,
                          double floor) {
+  if (clip.frame_count() < 2) return MeasureGait(clip, {}, {}, floor);
+  const std::vector<RigGlobalPose> posed = PosedTrack(clip);
+  return MeasureGait(clip, posed, com_in ? *com_in : CenterOfMassTrack(posed), floor);
+}
+
+GaitMeasures MeasureGait(const RigClip& clip, const std::vector<RigGlobalPose>& g,
+                         const std::vector<Eigen::Vector3d>& com, double floor) {
   GaitMeasures m;
   const int n = clip.frame_count();
   m.frames = n;
   if (n < 2) return m;
-  const auto g = Globals(clip);
+  if (g.size() != clip.poses.size()) {
+    throw std::invalid_argument("MeasureGait: the posed track has " + std::to_string(g.size()) +
+                                " frames for a clip of " + std::to_string(n));
+  }
   const auto contacts = ContactsOf(g, floor);
-  const std::vector<Eigen::Vector3d> own =
-      com_in ? std::vector<Eigen::Vector3d>{} : CenterOfMassTrack(clip);
-  const std::vector<Eigen::Vector3d>& com = com_in ? *com_in : own;
   const int c = std::min<int>(n, static_cast<int>(com.size()));
 
   for (int f = 1; f < c; ++f) m.com_travel_m += (com[f] - com[f - 1]).head<2>().norm();

@@ -57,7 +57,12 @@ double MeanJerk(const RigClip& clip) {
 
 void ComTrackingError(const RigClip& clip, const std::vector<Eigen::Vector3d>& com_path,
                       double* out_mean, double* out_max) {
-  const auto track = CenterOfMassTrack(clip);
+  ComTrackingError(CenterOfMassTrack(clip), com_path, out_mean, out_max);
+}
+
+void ComTrackingError(const std::vector<Eigen::Vector3d>& track,
+                      const std::vector<Eigen::Vector3d>& com_path, double* out_mean,
+                      double* out_max) {
   const size_t n = std::min(track.size(), com_path.size());
   double sum = 0, max = 0;
   for (size_t f = 0; f < n; ++f) {

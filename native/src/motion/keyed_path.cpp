@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "poise/rig/path_filter.h"
+#include "poise/rig/resample.h"
 
 namespace poise {
 
@@ -53,7 +54,7 @@ SampledPath SamplePath(const KeyedPath& path, double standing_com_height) {
     channels[3].push_back(k.heading_deg * M_PI / 180);
   }
   constexpr double kFps = 30;
-  const int frames = 1 + static_cast<int>(std::floor((times.back() - times.front()) * kFps + 1e-9));
+  const int frames = FrameCountOver(times.back() - times.front(), kFps, FrameSpan::kWithin);
   SampledPath out;
   for (int f = 0; f < frames; ++f) {
     const double t = times.front() + f / kFps;

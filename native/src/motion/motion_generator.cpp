@@ -162,7 +162,7 @@ const RigPose& MotionGenerator::Step(const ControlPath& control, int frame) {
   if (options_.com_correction > 0) {
     ApplyComConstraint(model_->skeleton(), target, options_.com_correction, &shown);
   }
-  if (options_.foot_locking && layout.has_contacts()) {
+  if (options_.experiments.foot_locking && layout.has_contacts()) {
     foot_lock_.Apply(model_->skeleton(), contacts_, &shown);
   }
 
@@ -173,7 +173,7 @@ const RigPose& MotionGenerator::Step(const ControlPath& control, int frame) {
   } else if (!clocked) {
     phase_ += advance;
   }
-  window_.Push(options_.constrain_history ? shown : predicted);
+  window_.Push(options_.experiments.constrain_history ? shown : predicted);
   output_ = shown;
   predicted_ = predicted;
   last_com_ = target;
@@ -222,8 +222,9 @@ std::vector<RigPose> GenerateMotion(std::shared_ptr<const Model> model,
   }
   // Low-frequency COM holding works on the network's own predictions, then
   // smoothing and the constraint are applied to the whole path at once.
-  const bool low_frequency = options.hold_low_frequency_com && options.com_correction > 0 &&
-                             layout.com_sigma_xy > 0 && !options.foot_locking;
+  const bool low_frequency = options.experiments.hold_low_frequency_com &&
+                             options.com_correction > 0 && layout.com_sigma_xy > 0 &&
+                             !options.experiments.foot_locking;
   RigClip out;
   out.skeleton = model->skeleton();
   out.poses.reserve(control.com.size());

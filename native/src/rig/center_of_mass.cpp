@@ -14,6 +14,13 @@ Eigen::Vector3d CenterOfMass(const RigSkeleton& skeleton, const RigPose& pose) {
   return CenterOfMass(ForwardKinematics(skeleton, pose));
 }
 
+std::vector<Eigen::Vector3d> CenterOfMassTrack(const std::vector<RigGlobalPose>& posed) {
+  std::vector<Eigen::Vector3d> track;
+  track.reserve(posed.size());
+  for (const RigGlobalPose& global_pose : posed) track.push_back(CenterOfMass(global_pose));
+  return track;
+}
+
 std::vector<Eigen::Vector3d> CenterOfMassTrack(const RigClip& clip) {
   std::vector<Eigen::Vector3d> track;
   track.reserve(clip.poses.size());

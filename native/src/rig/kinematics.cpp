@@ -29,6 +29,13 @@ RigGlobalPose ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose
   return out;
 }
 
+std::vector<RigGlobalPose> PosedTrack(const RigClip& clip) {
+  std::vector<RigGlobalPose> posed(clip.poses.size());
+  for (size_t f = 0; f < posed.size(); ++f)
+    ForwardKinematics(clip.skeleton, clip.poses[f], &posed[f]);
+  return posed;
+}
+
 namespace {
 
 void Visit(const RigSkeleton& skeleton, const RigPose& pose, int joint,

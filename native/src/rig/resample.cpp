@@ -7,6 +7,17 @@
 
 namespace poise {
 
+int FrameCountOver(double seconds, double fps, FrameSpan span) {
+  const double frames = seconds * fps;
+  return 1 + static_cast<int>(span == FrameSpan::kWithin ? std::floor(frames + 1e-6)
+                                                         : std::ceil(frames - 1e-6));
+}
+
+int FrameCountAt(int count, double from_fps, double to_fps, FrameSpan span) {
+  if (count < 1) return 0;
+  return FrameCountOver((count - 1) / from_fps, to_fps, span);
+}
+
 RigPose InterpolatePose(const RigPose& a, const RigPose& b, double t) {
   RigPose out;
   out.root_position = (1.0 - t) * a.root_position + t * b.root_position;
@@ -23,7 +34,8 @@ std::vector<RigPose> ResamplePoses(const std::vector<RigPose>& poses, double fro
   // Frame times are written rounded (0.0333333 s): rates within 0.01% are equal.
   if (std::abs(from_fps - to_fps) < 1e-4 * to_fps) return poses;
   const double last = static_cast<double>(poses.size() - 1);
-  const int count = static_cast<int>(std::floor(last * to_fps / from_fps + 1e-6)) + 1;
+  const int count =
+      FrameCountAt(static_cast<int>(poses.size()), from_fps, to_fps, FrameSpan::kWithin);
   std::vector<RigPose> out;
   out.reserve(count);
   for (int k = 0; k < count; ++k) {

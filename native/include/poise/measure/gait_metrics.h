@@ -25,6 +25,7 @@
 #include <cmath>
 #include <vector>
 
+#include "poise/rig/kinematics.h"
 #include "poise/rig/rig.h"
 
 namespace poise {
@@ -73,6 +74,10 @@ double FootSkatingCmS(const std::vector<std::array<GaitFootPoints, 2>>& feet, do
 // the clip's own, CenterOfMassTrack; pass nullptr for that).
 GaitMeasures MeasureGait(const RigClip& clip, const std::vector<Eigen::Vector3d>* com = nullptr,
                          double floor = 0);
+// The same from the clip's posed track (kinematics.h PosedTrack, one per
+// frame; std::invalid_argument otherwise) and the COM path whose travel counts.
+GaitMeasures MeasureGait(const RigClip& clip, const std::vector<RigGlobalPose>& posed,
+                         const std::vector<Eigen::Vector3d>& com, double floor = 0);
 
 // Mean horizontal speed (m/s) of a COM path over the frames where it moves
 // faster than GaitMeasures::kMovingSpeed (0 when it never does).

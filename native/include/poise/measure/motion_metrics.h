@@ -21,6 +21,10 @@ double MeanJerk(const RigClip& clip);
 // first min(n, m) frames are compared.
 void ComTrackingError(const RigClip& clip, const std::vector<Eigen::Vector3d>& com_path,
                       double* out_mean, double* out_max);
+// The same of a COM track already computed (center_of_mass.h CenterOfMassTrack).
+void ComTrackingError(const std::vector<Eigen::Vector3d>& track,
+                      const std::vector<Eigen::Vector3d>& com_path, double* out_mean,
+                      double* out_max);
 
 struct PoseErrors {
   double joint_angle_deg = 0;   // mean angle between local rotations

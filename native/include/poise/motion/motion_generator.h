@@ -53,12 +53,11 @@ class PoseNetworkBackend {
                        float* out) = 0;
 };
 
-struct GeneratorOptions {
-  // The network's evaluator; null: the model's own torch-free runtime, with a
-  // workspace per generator (what the bake, the CLI and the evaluation use).
-  std::shared_ptr<PoseNetworkBackend> network;
-  // Largest COM speed accepted, m/s; faster jumps are clamped (direction kept).
-  double max_com_speed = 8.0;
+// Ideas that were measured and did not earn a place in the product: off in
+// every bake, set only by `poise eval --ablations` (command_eval.cpp), which
+// measures each against the product's settings. No product surface (the
+// `generate` command, the Python binding, the add-on) can turn them on.
+struct GeneratorExperiments {
   // Pin a foot where it lands while the model says it is in contact and it is
   // near the floor, with a two-bone leg IK (only models that predict
   // contacts). Off by default: measured on held-out clips it does not reduce
@@ -70,12 +69,6 @@ struct GeneratorOptions {
   // motion and does not drift away from what it knows (measured: pose error
   // as low as the raw network's, COM error as low as the constrained one's).
   bool constrain_history = false;
-  // Fraction of the gap between the generated pose's COM and the requested
-  // COM closed by moving the root (1: the COM path is a hard constraint, as an
-  // animator expects; 0: the network's raw output). Applied before foot
-  // locking. Feet never end below the floor (z = 0): a foot pushed below it
-  // is lifted by bending its leg (ApplyComConstraint).
-  double com_correction = 1.0;
   // GenerateMotion only, models that read a filtered COM path: the COM
   // constraint holds only the low-frequency part of the path exactly (the
   // part the network reads) and lets the body's own faster sway through:
@@ -87,6 +80,22 @@ struct GeneratorOptions {
   // worse on 13 of 15 paths; docs/results.md), so it is off: the path is
   // held exactly, as an animator expects.
   bool hold_low_frequency_com = false;
+};
+
+struct GeneratorOptions {
+  // The network's evaluator; null: the model's own torch-free runtime, with a
+  // workspace per generator (what the bake, the CLI and the evaluation use).
+  std::shared_ptr<PoseNetworkBackend> network;
+  // Largest COM speed accepted, m/s; faster jumps are clamped (direction kept).
+  double max_com_speed = 8.0;
+  // Fraction of the gap between the generated pose's COM and the requested
+  // COM closed by moving the root (1: the COM path is a hard constraint, as an
+  // animator expects; 0: the network's raw output). Applied before foot
+  // locking. Feet never end below the floor (z = 0): a foot pushed below it
+  // is lifted by bending its leg (ApplyComConstraint).
+  double com_correction = 1.0;
+  // Experiments, for the ablations only (see GeneratorExperiments).
+  GeneratorExperiments experiments;
   // Models with facing inputs, when no facing is given (see FacingMode).
   FacingMode facing = FacingMode::kTravel;
   // GenerateMotion only (a whole path is known): after generation the motion

@@ -21,5 +21,7 @@ Eigen::Vector3d CenterOfMass(const RigSkeleton& skeleton, const RigPose& pose);
 
 // The COM of every frame of `clip`.
 std::vector<Eigen::Vector3d> CenterOfMassTrack(const RigClip& clip);
+// The same from its posed track (kinematics.h PosedTrack).
+std::vector<Eigen::Vector3d> CenterOfMassTrack(const std::vector<RigGlobalPose>& posed);
 
 }  // namespace poise

@@ -26,6 +26,9 @@ struct RigGlobalPose {
 // Writes the world rotations and positions of `pose` into `out`.
 void ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose, RigGlobalPose* out);
 RigGlobalPose ForwardKinematics(const RigSkeleton& skeleton, const RigPose& pose);
+// The posed track of a clip: ForwardKinematics of every frame, computed once
+// by whoever needs several measures of the same motion (bake.h).
+std::vector<RigGlobalPose> PosedTrack(const RigClip& clip);
 
 // The lowest point of a foot (kLeftFoot or kRightFoot): the lower of its
 // joint (the ankle) and its tail (the toe tip). Code that follows that point
