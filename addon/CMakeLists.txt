@@ -55,7 +55,10 @@ file(WRITE ${POISE_BUILD_RECORD} "{
 add_custom_command(TARGET _poise POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:_poise> ${POISE_ADDON_PACKAGE_DIR}/
   COMMAND ${CMAKE_COMMAND} -E copy ${POISE_BUILD_RECORD} ${POISE_ADDON_PACKAGE_DIR}/
-  COMMENT "Installing the _poise module and _poise_build.json into addon/poise/")
+  # The rig's tables as plain Python, from the module (addon/write_rig_tables.py).
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/write_rig_tables.py
+          --package-dir ${POISE_ADDON_PACKAGE_DIR}
+  COMMENT "Installing the _poise module, _poise_build.json and rig_tables.py into addon/poise/")
 
 # build/poise_addon.zip: poise/ with the module, its record and the default
 # model, installable from Blender's preferences (Add-ons > Install...).

@@ -102,7 +102,7 @@ def main():
                   == menu_draw_funcs, "the import menu entry is registered twice")
     check_panel_draws(args)
 
-    # The rig tables of the Python side match the core's.
+    # The rig tables the build wrote for the Python side (rig_tables.py) are the core's.
     from poise import rig_math
     module = support.require_native(args)
     support.check(tuple(module.rig_joint_names()) == rig_math.JOINTS, "joint names differ")

@@ -1,27 +1,20 @@
 """The rig's tables and numpy helpers on quaternions (w, x, y, z) and time.
 
-No bpy here: these run the same in tests outside Blender. The tables mirror
-native/include/poise/rig/rig.h (a blend test checks them against `_poise`).
-They are written here rather than read from `_poise` because the add-on must
-register, draw its panel and say how to build the native module when that
-module is missing or built for another Python (native.py), and the Target
-panel (target_ui.py) and the bone map read these tables when they are imported.
+No bpy here: these run the same in tests outside Blender. The tables are the
+core's (native/include/poise/rig/rig.h): the build writes them from the
+_poise module into rig_tables.py (addon/write_rig_tables.py), as plain
+Python so that the add-on registers and explains a missing native module.
 """
 
 import numpy as np
 
-JOINTS = (
-    "Hips", "Spine", "Head",
-    "LeftArm", "LeftForeArm", "LeftHand",
-    "RightArm", "RightForeArm", "RightHand",
-    "LeftUpLeg", "LeftLeg", "LeftFoot",
-    "RightUpLeg", "RightLeg", "RightFoot",
-)
+try:
+    from .rig_tables import JOINTS, MASSES, PARENTS, TAIL_CHILDREN
+except ImportError as e:  # a checkout that was never built
+    raise ImportError("Poise: addon/poise/rig_tables.py is missing; it is written by the build: "
+                      "cmake --build build --target _poise (README.md, Install)") from e
+
 JOINT_COUNT = len(JOINTS)
-PARENTS = (-1, 0, 1, 1, 3, 4, 1, 6, 7, 0, 9, 10, 0, 12, 13)
-# The chain child that is each joint's tail; -1: an end point (end_offsets).
-TAIL_CHILDREN = (1, 2, -1, 4, 5, -1, 7, 8, -1, 10, 11, -1, 13, 14, -1)
-MASSES = (10.0, 20.0, 5.0, 2.0, 1.5, 0.5, 2.0, 1.5, 0.5, 5.0, 4.0, 0.5, 5.0, 4.0, 0.5)
 FEET = (JOINTS.index("LeftFoot"), JOINTS.index("RightFoot"))
 RIG_FPS = 30.0
 
