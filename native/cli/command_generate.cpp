@@ -105,7 +105,6 @@ void AddGenerateCommand(CLI::App& root, std::vector<Command>* commands) {
          const std::shared_ptr<const Model> model =
              Model::Load(a->model.empty() ? DefaultModelPath() : a->model);
          const ComCsv csv = ReadComCsv(a->com);
-         const std::vector<Eigen::Vector3d>& com = csv.com;
          BakeRequest request;
          request.com_path = csv.com;
          request.headings = csv.headings;
