@@ -180,6 +180,10 @@ if(POISE_XVFB_RUN)
   endfunction()
   poise_window_test(blend_window_bake_esc window_bake_esc.py 1024x700x24)
   poise_window_test(blend_window_target_undo window_target_undo.py 1024x700x24)
+  # A bake onto Rigify's FK controls from the Bake button: fitted in steps,
+  # Esc while fitting leaves the scene as it was, the keys are the blocking
+  # bake's.
+  poise_window_test(blend_window_target_control_rig window_target_control_rig.py 1024x700x24)
   # After a Bake from the panel ends, cancelled or finished, the sidebar
   # redraws by itself (the button live again without the mouse moving).
   poise_window_test(blend_window_panel window_panel.py 1280x1024x24)

@@ -21,6 +21,14 @@ POLL_SECONDS = 0.05
 # button ran 2.5-2.8 times slower than exec, every second 1.3-1.4 times,
 # never 1.1 times (issue 18, blend_tests/window_bench_bake.py).
 STATUS_SECONDS = 2.0
+# How long a modal bake fits a control rig per timer tick before it lets
+# the window redraw and look for Esc: at least this, and twice what the
+# window took between the last two ticks (its redraw), so that redrawing
+# costs at most a third of the fit; at most SOLVE_STEP_MAX_SECONDS. Measured
+# under Xvfb (llvmpipe, no GPU) with a Rigify rig in view: 1.2-1.5 s between
+# ticks.
+SOLVE_STEP_SECONDS = 0.5
+SOLVE_STEP_MAX_SECONDS = 4.0
 # The File > Import menu's entry (bl_info's location names it too).
 IMPORT_MENU_TEXT = "Motion Capture via Poise (.bvh)"
 
@@ -115,7 +123,10 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
                     **self._arguments(context))
 
     # From the UI: generate on a worker thread (the native generator runs
-    # without the GIL), poll it on a timer, Esc cancels it.
+    # without the GIL), poll it on a timer, Esc cancels it. A target whose
+    # keyed bones hang below constraints (a control rig) is then fitted in
+    # steps on the same timer (target_bake.solve_steps), Esc cancelling that
+    # too.
     def invoke(self, context, _event):
         if context.window is None:
             return self.execute(context)
@@ -129,6 +140,7 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
         self._error = None
+        self._solving = None
         self._thread = threading.Thread(target=self._generate, daemon=True)
         wm = context.window_manager
         wm.progress_begin(0, self._job.count)
@@ -147,37 +159,91 @@ class POISE_OT_bake(BakeSettings, bpy.types.Operator):
         except PoiseError as e:
             self._error = e
 
-    def modal(self, context, event):
-        if event.type == 'ESC' and event.value == 'PRESS':
-            self._job.cancel()
-        if event.type != 'TIMER' and not self._job.cancelling:
-            return {'PASS_THROUGH'}
+    def _status(self, context, text):
+        """Rewrites the status bar's line, at most every STATUS_SECONDS."""
+        now = time.perf_counter()
+        if now - self._status_at >= STATUS_SECONDS:
+            context.workspace.status_text_set(text)
+            self._status_at, self._status_shown = now, True
+
+    def _end(self, context):
+        """The modal bake's own state undone: timer, cursor, status bar, the
+        running count (the Bake button polls again: redraw the sidebars)."""
         wm = context.window_manager
-        done, _ = self._job.scene_frames_done()
-        wm.progress_update(done)
-        if self._thread.is_alive():
-            now = time.perf_counter()
-            if now - self._status_at >= STATUS_SECONDS:
-                context.workspace.status_text_set(bake.progress_text(self._job))
-                self._status_at, self._status_shown = now, True
-            return {'RUNNING_MODAL'}
         wm.event_timer_remove(self._timer)
         wm.progress_end()
         if self._status_shown:
             context.workspace.status_text_set(None)
         POISE_OT_bake.running -= 1
-        # The Bake button's poll changes now: redraw without waiting for the
-        # mouse to move over the panel.
         _redraw_sidebars(context)
+
+    def modal(self, context, event):
+        if self._solving is not None:
+            return self._modal_solve(context, event)
+        if event.type == 'ESC' and event.value == 'PRESS':
+            self._job.cancel()
+        if event.type != 'TIMER' and not self._job.cancelling:
+            return {'PASS_THROUGH'}
+        done, _ = self._job.scene_frames_done()
+        context.window_manager.progress_update(done)
+        if self._thread.is_alive():
+            self._status(context, bake.progress_text(self._job))
+            return {'RUNNING_MODAL'}
         if self._error is not None:
+            self._end(context)
             self.report({'WARNING'} if isinstance(self._error, bake.BakeCancelled)
                         else {'ERROR'}, str(self._error))
             return {'CANCELLED'}
+        if self._plan is not None and self._plan.channels.evaluated:
+            self._solving = target_bake.solve_steps(context, self._job, self._plan)
+            self._step_end = None
+            return {'RUNNING_MODAL'}
+        return self._finish(context, None)
+
+    def _modal_solve(self, context, event):
+        """Fitting a control rig: a step of frames per timer tick; Esc closes
+        the steps, which put the target's action and the frame back. Other
+        input waits (the steps change the scene's frame and the target's
+        action between ticks): the window redraws, nothing else runs."""
+        name = self._plan.obj.name
+        if event.type == 'ESC' and event.value == 'PRESS':
+            self._solving.close()
+            self._solving = None
+            self._end(context)
+            self.report({'WARNING'}, "Bake cancelled while fitting '%s' (its control rig); "
+                        "the scene is unchanged" % name)
+            return {'CANCELLED'}
+        if event.type != 'TIMER':
+            return {'RUNNING_MODAL'}
+        start = time.perf_counter()
+        between = start - self._step_end if self._step_end is not None else 0.0
+        step = min(SOLVE_STEP_MAX_SECONDS, max(SOLVE_STEP_SECONDS, 2.0 * between))
+        try:
+            while time.perf_counter() < start + step:
+                done, total = next(self._solving)
+        except StopIteration as end:
+            self._solving = None
+            return self._finish(context, end.value)
+        except (PoiseError, ReferenceError) as e:
+            self._solving = None
+            self._end(context)
+            self.report({'ERROR'}, "Fitting '%s' failed: %s" % (name, e))
+            return {'CANCELLED'}
+        count = self._job.count
+        context.window_manager.progress_update(int(count * min(done, total) / max(total, 1)))
+        self._status(context, "Poise: fitting '%s' (a control rig), %d of about %d frames "
+                     "evaluated (Esc cancels)" % (name, done, total))
+        self._step_end = time.perf_counter()
+        return {'RUNNING_MODAL'}
+
+    def _finish(self, context, solved):
+        """Writes the bake (target_bake.finish) and ends the modal bake."""
+        self._end(context)
 
         def report(level, message):
             self.report({level}, message)
         try:
-            target_bake.finish(context, self._job, self._plan, report=report)
+            target_bake.finish(context, self._job, self._plan, report=report, solved=solved)
         except PoiseError as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}

@@ -181,7 +181,31 @@ def prepare(context, name, job, report=print_report):
 
 def solve(context, job, plan):
     """The target's motion and keys for a generated job: (frames, motion dict,
-    keys, object matrices). Reads the scene, changes nothing."""
+    keys, object matrices). Reads the scene, changes nothing. Blocks, the
+    cursor counting the frames a control rig's passes evaluate (solve_steps
+    is the same in steps, for the modal bake)."""
+    steps = solve_steps(context, job, plan)
+    wm = context.window_manager
+    begun = False
+    try:
+        while True:
+            done, total = next(steps)
+            if not begun:
+                wm.progress_begin(0, total)
+                begun = True
+            wm.progress_update(min(done, total))
+    except StopIteration as end:
+        return end.value
+    finally:
+        if begun:
+            wm.progress_end()
+
+
+def solve_steps(context, job, plan):
+    """solve() as a generator: yields (frames evaluated, frames expected) every
+    STEP_FRAMES frames while it fits a control rig (none for other targets),
+    and returns solve()'s tuple. Closing it part way (Esc) puts the target's
+    action and the scene's frame back, as every pass does when it ends."""
     module = models._native()
     frames, root, rotations, contacts = scene_poses(context, job)
     rest = job.rest
@@ -192,8 +216,8 @@ def solve(context, job, plan):
     headings = module.facing_headings(rest.offsets, rest.end_offsets, root, rotations)
     keys, objects = target_pose.solve_keys(plan.channels, motion, job.matrix, headings)
     if plan.channels.evaluated:
-        keys, objects = _solve_evaluated(context, plan, frames, motion, job.matrix, headings,
-                                         keys)
+        keys, objects = yield from _solve_evaluated(context, plan, frames, motion, job.matrix,
+                                                    headings, keys)
     return frames, motion, keys, objects
 
 
@@ -209,6 +233,8 @@ EVALUATION_TOLERANCE = 1e-5
 # frames (and the last) instead of all of them; where it finds a change, the
 # next pass is a whole one again.
 CONFIRMATION_STRIDE = 8
+# Frames evaluated between two steps of solve_steps (about 0.1 s on Rigify).
+STEP_FRAMES = 10
 
 
 def _solve_evaluated(context, plan, frames, motion, rig_matrix, headings, keys):
@@ -230,36 +256,29 @@ def _solve_evaluated(context, plan, frames, motion, rig_matrix, headings, keys):
                                  len(frames) - 1))
     previous = None
     confirming = False
-    # The solve blocks the window (a long bake onto a control rig takes
-    # minutes): the cursor counts the frames evaluated, out of the two whole
-    # passes and the confirming one a rig like Rigify's takes.
-    wm = context.window_manager
+    # What the steps count: the frames evaluated, out of the two whole passes
+    # and the confirming one a rig like Rigify's takes.
     expected = 2 * len(frames) + len(sample)
     evaluated = 0
-    wm.progress_begin(0, expected)
-    try:
-        for _ in range(EVALUATION_PASSES):
-            rows = sample if confirming else np.arange(len(frames))
-            action = target_pose.write_action(obj, obj.name + ".poise_solving", frames, keys,
-                                              plan.switches)
-            try:
-                parents = _evaluated_parents(
-                    context, obj, action, frames[rows], plan.armature, bones,
-                    lambda k, start=evaluated: wm.progress_update(min(start + k, expected)))
-            finally:
-                bpy.data.actions.remove(action)
-            evaluated += len(rows)
-            if _settled(parents, previous, rows, bones):
-                break  # keys were solved against parents that have settled
-            if confirming:
-                confirming = False
-                continue  # read every frame again, with the same keys
-            keys, objects = target_pose.solve_keys(plan.channels, motion, rig_matrix, headings,
-                                                   parents)
-            previous = parents
-            confirming = True
-    finally:
-        wm.progress_end()
+    for _ in range(EVALUATION_PASSES):
+        rows = sample if confirming else np.arange(len(frames))
+        action = target_pose.write_action(obj, obj.name + ".poise_solving", frames, keys,
+                                          plan.switches)
+        try:
+            parents = yield from _evaluated_parents(context, obj, action, frames[rows],
+                                                    plan.armature, bones, evaluated, expected)
+        finally:
+            bpy.data.actions.remove(action)
+        evaluated += len(rows)
+        if _settled(parents, previous, rows, bones):
+            break  # keys were solved against parents that have settled
+        if confirming:
+            confirming = False
+            continue  # read every frame again, with the same keys
+        keys, objects = target_pose.solve_keys(plan.channels, motion, rig_matrix, headings,
+                                               parents)
+        previous = parents
+        confirming = True
     return keys, objects
 
 
@@ -271,11 +290,12 @@ def _settled(parents, previous, rows, bones):
     return max(np.abs(parents[b] - previous[b][rows]).max() for b in bones) < EVALUATION_TOLERANCE
 
 
-def _evaluated_parents(context, obj, action, frames, armature, bones, progress=None):
-    """{bone index: (N, 4, 4)} the armature-space poses of `bones`' parents
-    that Blender evaluates at `frames` with `action` on `obj`; obj's own
-    action (and slot) and the current frame are put back. `progress(k)` is
-    called every 50 frames evaluated."""
+def _evaluated_parents(context, obj, action, frames, armature, bones, done=0, expected=0):
+    """Generator returning {bone index: (N, 4, 4)}: the armature-space poses
+    of `bones`' parents that Blender evaluates at `frames` with `action` on
+    `obj`; yields (done + frames read, expected) every STEP_FRAMES frames.
+    obj's own action (and slot) and the current frame are put back when it
+    ends, also when it is closed part way."""
     scene = context.scene
     current, subframe = scene.frame_current, scene.frame_subframe
     anim = obj.animation_data
@@ -284,6 +304,9 @@ def _evaluated_parents(context, obj, action, frames, armature, bones, progress=N
     slot = getattr(anim, "action_slot", None) if had_anim else None
     pose_bones = [obj.pose.bones[armature.names[b]] for b in bones]
     out = {b: np.empty((len(frames), 4, 4)) for b in bones}
+    # Evaluating the action writes the channels it keys (pose, switches):
+    # their values go back too.
+    values = _channel_values(obj, action_io.fcurves(obj, action))
     try:
         action_io.set_action(obj, action)
         for k, frame in enumerate(frames):
@@ -291,8 +314,8 @@ def _evaluated_parents(context, obj, action, frames, armature, bones, progress=N
             scene.frame_set(whole, subframe=float(frame - whole))
             for b, pb in zip(bones, pose_bones):
                 out[b][k] = np.array(pb.parent.matrix) if pb.parent is not None else np.eye(4)
-            if progress is not None and k % 50 == 49:
-                progress(k + 1)
+            if k % STEP_FRAMES == STEP_FRAMES - 1:
+                yield done + k + 1, expected
     finally:
         if had_anim:
             obj.animation_data.action = before
@@ -300,20 +323,51 @@ def _evaluated_parents(context, obj, action, frames, armature, bones, progress=N
                 obj.animation_data.action_slot = slot
         else:
             obj.animation_data_clear()
+        for owner, name, index, value in values:
+            if isinstance(name, tuple):
+                owner[name[0]] = value  # a custom property
+            elif index is None:
+                setattr(owner, name, value)
+            else:
+                getattr(owner, name)[index] = value
         scene.frame_set(current, subframe=subframe)
     return out
 
 
-def finish(context, job, plan, report=print_report):
+def _channel_values(obj, curves):
+    """[(owner, attribute or (custom property key,), array index or None,
+    value)]: what `curves` animate on `obj`, as it is now."""
+    out = []
+    for fc in curves:
+        path = fc.data_path
+        if path.endswith('"]') and '["' in path:
+            cut = path.rindex('["')
+            owner = obj.path_resolve(path[:cut]) if cut else obj
+            key = path[cut + 2:-2]
+            out.append((owner, (key,), None, owner[key]))
+            continue
+        cut = path.rfind(".")
+        owner = obj.path_resolve(path[:cut]) if cut > 0 else obj
+        name = path[cut + 1:]
+        value = getattr(owner, name)
+        if hasattr(value, "__len__") and not isinstance(value, str):
+            out.append((owner, name, fc.array_index, value[fc.array_index]))
+        else:
+            out.append((owner, name, None, value))
+    return out
+
+
+def finish(context, job, plan, report=print_report, solved=None):
     """Writes a generated job: the target's action (when there is a target)
-    and the rig's bake (bake.finish_bake). Returns bake.finish_bake's dict,
-    with "target" (a dict) when there is one."""
+    and the rig's bake (bake.finish_bake). `solved`: solve()'s tuple when the
+    caller has it (the modal bake, from solve_steps). Returns
+    bake.finish_bake's dict, with "target" (a dict) when there is one."""
     if plan is None:
         return finish_bake(context, job, report)
     if job.result is None:
         raise PoiseError("The bake has not been generated")
     obj = plan.obj
-    frames, motion, keys, _ = solve(context, job, plan)
+    frames, motion, keys, _ = solved if solved is not None else solve(context, job, plan)
     action = target_pose.write_action(obj, obj.name + BAKE_SUFFIX, frames, keys,
                                       plan.switches)
     try:
