@@ -60,7 +60,10 @@ def build():
     win = bpy.context.window_manager.windows[0]
     area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
     with bpy.context.temp_override(window=win, area=area):
-        rig, empty = demo_scene.build(bpy.context, fps=30, model_path=STATE["model"])
+        # The demo path's first 3 s (91 frames): the fit takes long enough to
+        # press Esc during it, the test little of CI's time.
+        rig, empty = demo_scene.build(bpy.context, fps=30, duration=3.0,
+                                      model_path=STATE["model"])
         target = target_rigs.generate_rigify(bpy.context)
         bpy.context.scene.poise_target.armature = target
         bpy.context.scene.poise.model_path = STATE["model"]
