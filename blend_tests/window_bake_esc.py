@@ -20,16 +20,13 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(__file__))
 import poise_test_support as support  # noqa: E402
+import window_support as window  # noqa: E402
+from window_support import fail  # noqa: E402
 
 sys.path.insert(0, os.path.join(support.REPO, "scripts"))
 import demo_scene  # noqa: E402
 
 STATE = {}
-
-
-def fail(message):
-    print("FAIL: %s" % message, flush=True)
-    os._exit(1)
 
 
 def invoke_bake(duration):
@@ -59,9 +56,7 @@ def first_bake():
 
 
 def press_esc():
-    win = bpy.context.window_manager.windows[0]
-    win.event_simulate(type='ESC', value='PRESS')
-    win.event_simulate(type='ESC', value='RELEASE')
+    window.press_esc()
     bpy.app.timers.register(check_cancelled, first_interval=0.5)
 
 
@@ -119,13 +114,7 @@ def check_undo():
 
 
 def main():
-    args = support.parse_args()
-    support.enable_addon(args)
-    support.require_native(args)
-    support.require_model(args)
-    STATE["model"] = args.model
-    bpy.app.timers.register(first_bake, first_interval=1.0)
-    bpy.app.timers.register(lambda: fail("timed out after 120 s"), first_interval=120.0)
+    STATE["model"] = window.start(first_bake, 120.0).model
 
 
 main()

@@ -24,6 +24,8 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(__file__))
 import poise_test_support as support  # noqa: E402
+import window_support as window  # noqa: E402
+from window_support import fail  # noqa: E402
 
 sys.path.insert(0, os.path.join(support.REPO, "scripts"))
 import demo_scene  # noqa: E402
@@ -31,11 +33,6 @@ import demo_scene  # noqa: E402
 STATE = {"runs": {"exec": [], "modal": []}, "walls": {"exec": [], "modal": []}}
 # The viewport has not redrawn for this long: a run may start.
 SETTLE_SECONDS = 1.0
-
-
-def fail(message):
-    print("FAIL: %s" % message, flush=True)
-    os._exit(1)
 
 
 def override():
@@ -129,13 +126,8 @@ def main():
         parser.add_argument("--frames", type=int, default=10000)
         parser.add_argument("--runs", type=int, default=3)
         parser.add_argument("--bar", type=float, default=1.5)
-    args = support.parse_args(options)
-    support.enable_addon(args)
-    support.require_native(args)
-    support.require_model(args)
+    args = window.start(setup, 900.0, options)
     STATE.update(model=args.model, frames=args.frames, count=args.runs, bar=args.bar)
-    bpy.app.timers.register(setup, first_interval=1.0)
-    bpy.app.timers.register(lambda: fail("timed out after 900 s"), first_interval=900.0)
 
 
 main()

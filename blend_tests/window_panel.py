@@ -23,6 +23,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 import poise_test_support as support  # noqa: E402
+import window_support as window  # noqa: E402
+from window_support import fail  # noqa: E402
 
 sys.path.insert(0, os.path.join(support.REPO, "scripts"))
 import demo_scene  # noqa: E402
@@ -34,11 +36,6 @@ REDRAW_SECONDS = 1.0
 # Where the Poise tab's middle is below the sidebar's top, pixels (Blender
 # 3.4's factory UI scale).
 TAB_FROM_TOP = 155
-
-
-def fail(message):
-    print("FAIL: %s" % message, flush=True)
-    os._exit(1)
 
 
 def view3d():
@@ -53,10 +50,9 @@ def count_draw():
 
 
 def setup():
-    win, area, _ = view3d()
+    _, area, _ = view3d()
     # The splash screen of a factory startup closes on Esc.
-    win.event_simulate(type='ESC', value='PRESS')
-    win.event_simulate(type='ESC', value='RELEASE')
+    window.press_esc()
     area.spaces.active.show_region_ui = True
     STATE["handler"] = bpy.types.SpaceView3D.draw_handler_add(count_draw, (), 'UI',
                                                               'POST_PIXEL')
@@ -122,9 +118,7 @@ def start_bake():
     # At once: the event loop hands it to the bake before the worker is far
     # (pressed later, on a loaded machine the window can be busy drawing
     # until the generator is past its last chance to stop).
-    win, _, _ = view3d()
-    win.event_simulate(type='ESC', value='PRESS')
-    win.event_simulate(type='ESC', value='RELEASE')
+    window.press_esc()
     bpy.app.timers.register(wait_for_cancel, first_interval=0.02)
 
 
@@ -206,13 +200,8 @@ def save_sidebar(path):
 def main():
     def options(parser):
         parser.add_argument("--screenshot", default="")
-    args = support.parse_args(options)
-    support.enable_addon(args)
-    support.require_native(args)
-    support.require_model(args)
+    args = window.start(setup, 180.0, options)
     STATE["model"], STATE["screenshot"] = args.model, args.screenshot
-    bpy.app.timers.register(setup, first_interval=1.0)
-    bpy.app.timers.register(lambda: fail("timed out after 180 s"), first_interval=180.0)
 
 
 main()

@@ -21,6 +21,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 import poise_test_support as support  # noqa: E402
+import window_support as window  # noqa: E402
+from window_support import fail  # noqa: E402
 import target_rigs  # noqa: E402
 
 sys.path.insert(0, os.path.join(support.REPO, "scripts"))
@@ -30,19 +32,10 @@ STATE = {}
 SOLVING_SUFFIX = ".poise_solving"  # the action a fitting pass keys the target with
 
 
-def fail(message):
-    print("FAIL: %s" % message, flush=True)
-    os._exit(1)
-
-
 def scene_state():
     """What Esc must leave as it was."""
-    target = bpy.data.objects[STATE["target"]]
-    anim = target.animation_data
-    return (anim.action.name if anim and anim.action else None,
-            {pb.name: tuple(v for row in pb.matrix_basis for v in row)
-             for pb in target.pose.bones},
-            bpy.context.scene.frame_current, set(bpy.data.actions.keys()),
+    action, pose = window.armature_state(bpy.data.objects[STATE["target"]])
+    return (action, pose, bpy.context.scene.frame_current, set(bpy.data.actions.keys()),
             bpy.data.objects[STATE["rig"]].poise.has_bake)
 
 
@@ -98,9 +91,7 @@ def wait_for_fitting():
             fail("the bake did not start fitting the control rig in 120 s")
         return 0.05
     STATE["fitting_after"] = time.perf_counter() - STATE["t0"]
-    win = bpy.context.window_manager.windows[0]
-    win.event_simulate(type='ESC', value='PRESS')
-    win.event_simulate(type='ESC', value='RELEASE')
+    window.press_esc()
     bpy.app.timers.register(check_cancelled, first_interval=0.3)
     return None
 
@@ -161,13 +152,7 @@ def check_finished():
 
 
 def main():
-    args = support.parse_args()
-    support.enable_addon(args)
-    support.require_native(args)
-    support.require_model(args)
-    STATE["model"] = args.model
-    bpy.app.timers.register(build, first_interval=1.0)
-    bpy.app.timers.register(lambda: fail("timed out after 280 s"), first_interval=280.0)
+    STATE["model"] = window.start(build, 280.0).model
 
 
 main()
