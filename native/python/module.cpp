@@ -289,8 +289,6 @@ py::dict Generate(
   py::dict gait = GaitDict(result.gait);
   gait["moving_speed_m_s"] = result.moving_speed_m_s;  // of the path asked for
   out["gait"] = gait;
-  out["com_error_mean_m"] = result.com_error_mean_m;
-  out["com_error_max_m"] = result.com_error_max_m;
   out["clamped_com_frames"] = result.stats.clamped_com_frames;
   out["non_finite_frames"] = result.stats.non_finite_frames;
   return out;
@@ -473,8 +471,8 @@ PYBIND11_MODULE(_poise, m) {
         "cancels (raises _poise.GenerationCancelled, a RuntimeError). Returns dict(root (N, 3), "
         "rotations\n"
         "(N, 15, 4), contacts (N, 2) bool, gait (dict of the gait measures and the path's\n"
-        "moving_speed_m_s), com_error_mean_m and com_error_max_m (the COM against com),\n"
-        "unreached_frames, clamped_com_frames, non_finite_frames): motion/bake.h Bake.");
+        "moving_speed_m_s), unreached_frames, clamped_com_frames, non_finite_frames):\n"
+        "motion/bake.h Bake. The add-on measures the COM at the scene's own frames.");
   m.def(
       "lift_feet_onto_floor",
       [](const Array& offsets, const Array& ends, const Array& root, const Array& rotations) {
