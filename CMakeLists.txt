@@ -25,6 +25,17 @@ option(POISE_WITH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 # never for a pyenv or virtualenv Python that happens to be first on PATH.
 set(POISE_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python the _poise module is built for (Blender's)")
 
+# A compiler cache when one is installed (scripts/install.sh installs Debian's
+# ccache): a build in a fresh clone reuses what an earlier build compiled.
+# Paths under the source tree are hashed relative to it, so clones in other
+# folders share the cache (~/.cache/ccache). -DPOISE_USE_CCACHE=OFF turns it off.
+option(POISE_USE_CCACHE "Compile through ccache when it is installed" ON)
+find_program(POISE_CCACHE ccache)
+if(POISE_USE_CCACHE AND POISE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER
+      ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${POISE_CCACHE})
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -15,6 +15,7 @@ packages=(
   libtorch-dev pybind11-dev libeigen3-dev python3-dev python3-numpy python3-venv
   libgtest-dev nlohmann-json3-dev libcli11-dev blender python3-pycodestyle
   xvfb xauth  # the windowed Blender test (Esc cancels a bake)
+  ccache      # a build in a fresh clone reuses what was compiled before
 )
 missing=()
 for p in "${packages[@]}"; do
