@@ -58,17 +58,25 @@ target_compile_options(poise_core PRIVATE -Wall -Wextra)
 
 if(POISE_WITH_TESTS)
   include(GoogleTest)
+  # Where tests find the committed fixtures, models and gait reference, and the
+  # optional large corpus. Written into one generated source (the only test
+  # source with the checkout's location in it, so a compiler cache serves the
+  # others to a clone in another folder); tests/support/poise_test_paths.h.
+  set(POISE_FIXTURES_DIR ${PROJECT_SOURCE_DIR}/native/tests/fixtures)
+  get_filename_component(POISE_SHARED_MOCAP ${PROJECT_SOURCE_DIR}/../shared/mocap ABSOLUTE)
+  set(POISE_SHIPPED_MODEL ${PROJECT_SOURCE_DIR}/models/poise_default.pmdl)
+  set(POISE_PAPER_MODEL ${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl)
+  set(POISE_GAIT_REFERENCE ${PROJECT_SOURCE_DIR}/native/paths/gait_reference.json)
+  configure_file(tests/support/poise_test_paths.cpp.in poise_test_paths.cpp @ONLY)
+  add_library(poise_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/poise_test_paths.cpp)
+  target_include_directories(poise_test_paths PUBLIC tests/support)
+
   # A test of eval/ or learn/ (tests/NAME.cpp of the calling folder, linked to
   # LIBRARY): it sees the committed fixtures, models and gait reference.
   function(poise_model_test name library)
     add_executable(${name} tests/${name}.cpp)
-    target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main
-                          nlohmann_json::nlohmann_json)
-    target_compile_definitions(${name} PRIVATE
-      POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl"
-      POISE_PAPER_MODEL="${PROJECT_SOURCE_DIR}/models/paper_baseline.pmdl"
-      POISE_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/native/tests/fixtures"
-      POISE_GAIT_REFERENCE="${PROJECT_SOURCE_DIR}/native/paths/gait_reference.json")
+    target_link_libraries(${name} PRIVATE ${library} poise_test_paths GTest::gtest
+                          GTest::gtest_main nlohmann_json::nlohmann_json)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
   endfunction()
 endif()

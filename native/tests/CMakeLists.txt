@@ -1,16 +1,14 @@
 include(GoogleTest)
 
-# Where tests find the committed fixtures, and the optional large corpus.
-set(POISE_FIXTURES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
-get_filename_component(POISE_SHARED_MOCAP ${PROJECT_SOURCE_DIR}/../shared/mocap ABSOLUTE)
+# Where tests find the committed fixtures, the models and the optional large
+# corpus: poise_test_paths (native/CMakeLists.txt, support/poise_test_paths.h),
+# which also sets POISE_FIXTURES_DIR for cli_exit_codes below.
 
 function(poise_core_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE poise_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE poise_core poise_test_paths GTest::gtest
+                        GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/native/src)
-  target_compile_definitions(${name} PRIVATE
-    POISE_FIXTURES_DIR="${POISE_FIXTURES_DIR}"
-    POISE_SHARED_MOCAP="${POISE_SHARED_MOCAP}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -46,13 +44,5 @@ add_test(NAME cli_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:poise> ${POISE_FIXTURES_DIR})
 
 poise_core_test(motion_generator_test motion_generator_test.cpp)
-target_compile_definitions(motion_generator_test PRIVATE
-  POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
-
 poise_core_test(bake_test bake_test.cpp)
-target_compile_definitions(bake_test PRIVATE
-  POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")
-
 poise_core_test(no_allocation_test no_allocation_test.cpp)
-target_compile_definitions(no_allocation_test PRIVATE
-  POISE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/poise_default.pmdl")

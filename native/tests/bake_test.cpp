@@ -11,6 +11,7 @@
 #include "poise/measure/motion_metrics.h"
 #include "poise/motion/contacts.h"
 #include "poise/rig/kinematics.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

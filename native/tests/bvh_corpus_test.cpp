@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "poise/io/bvh.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

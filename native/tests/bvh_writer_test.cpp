@@ -9,6 +9,7 @@
 #include <string>
 
 #include "poise/io/bvh.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

@@ -18,6 +18,7 @@
 
 #include "poise/io/bvh.h"
 #include "poise/io/retarget.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

@@ -11,6 +11,7 @@
 #include "poise/rig/center_of_mass.h"
 #include "poise/rig/clip_ops.h"
 #include "poise/rig/kinematics.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

@@ -14,6 +14,7 @@
 #include "poise/io/units.h"
 #include "poise/rig/kinematics.h"
 #include "poise/rig/rotation.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

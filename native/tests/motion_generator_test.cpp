@@ -10,6 +10,7 @@
 #include <algorithm>
 
 #include "poise/rig/center_of_mass.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

@@ -9,6 +9,7 @@
 
 #include "poise/motion/motion_generator.h"
 #include "poise/net/network_runtime.h"
+#include "poise_test_paths.h"
 
 namespace {
 std::atomic<long> allocations{0};

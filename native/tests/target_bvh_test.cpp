@@ -23,6 +23,7 @@
 #include "poise/rig/kinematics.h"
 #include "poise/rig/rotation.h"
 #include "poise/target/target_retarget.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

@@ -16,6 +16,7 @@
 #include "poise/rig/kinematics.h"
 #include "poise/target/target_bvh.h"
 #include "poise/target/target_retarget.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

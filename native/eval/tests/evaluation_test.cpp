@@ -12,6 +12,7 @@
 
 #include "poise/eval/dataset.h"
 #include "poise/rig/center_of_mass.h"
+#include "poise_test_paths.h"
 
 namespace poise {
 namespace {

@@ -13,6 +13,7 @@
 #include "poise/motion/motion_generator.h"
 #include "poise/rig/center_of_mass.h"
 #include "poise/rig/clip_ops.h"
+#include "poise_test_paths.h"
 #include "torch_model.h"
 
 namespace poise {

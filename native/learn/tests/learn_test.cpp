@@ -17,6 +17,7 @@
 #include "poise/rig/center_of_mass.h"
 #include "poise/rig/kinematics.h"
 #include "poise/rig/path_filter.h"
+#include "poise_test_paths.h"
 #include "torch_kinematics.h"
 #include "torch_model.h"
 

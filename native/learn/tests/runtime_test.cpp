@@ -17,6 +17,7 @@
 #include "poise/motion/keyed_path.h"
 #include "poise/motion/motion_generator.h"
 #include "poise/net/network_runtime.h"
+#include "poise_test_paths.h"
 #include "torch_model.h"
 
 namespace poise {
