@@ -4,7 +4,8 @@ Checks: a new action with a key at every frame for the root and all 15 bones
 (the previous action kept); the armature's COM, computed here from pose-bone
 world positions with the rig masses, equals the core's COM of the baked
 action (1e-5 m) and follows the empty within what the design promises
-(--com-mean-cm / --com-max-cm); the feet stay on the floor; each foot's
+(--com-mean-cm / --com-max-cm); the feet stay on the floor and turn at most
+--foot-turn-deg from one frame to the next; each foot's
 contact F-curve matches the contacts computed here from the pose bones
 (lowest foot point under 2.5 cm in this frame and the next), and so does the
 panel's skating, which meets the gait bars (1.5 x the captured walk's over
@@ -37,6 +38,10 @@ def extra_args(parser):
                         help="largest height of the lowest foot point in any frame")
     parser.add_argument("--foot-low-cm", type=float, default=-1.0,
                         help="lowest a foot may go below the floor")
+    # 20 degrees from one frame to the next is 600 degrees a second at 30 fps
+    # (measured: 12.5 at most on this scene).
+    parser.add_argument("--foot-turn-deg", type=float, default=20.0,
+                        help="the most a foot (ankle to toe) turns from one frame to the next")
     parser.add_argument("--walk-skating-cm-s", type=float, default=24.7,
                         help="the gait bar for the first walk: 1.5 x the captured walk's")
     parser.add_argument("--crouch-skating-cm-s", type=float, default=50.7,
@@ -203,6 +208,20 @@ def bake_scene(args, fps):
         support.check(abs(skating - stats.foot_skate_cm_s) < 0.5,
                       "skating from the pose bones %.2f cm/s, the panel says %.2f"
                       % (skating, stats.foot_skate_cm_s))
+        # Each foot, ankle to toe, turns as a foot does (a swing foot that
+        # out-reached the leg once snapped 75 degrees onto its toes in one
+        # frame and pointed at the floor: docs/results.md).
+        direction = feet[:, :, 1] - feet[:, :, 0]
+        direction /= np.linalg.norm(direction, axis=2, keepdims=True)
+        cosine = np.clip(np.sum(direction[1:] * direction[:-1], axis=2), -1.0, 1.0)
+        turn = np.degrees(np.arccos(cosine))
+        worst = np.unravel_index(turn.argmax(), turn.shape)
+        print("feet turn at most %.1f deg in a frame (%s foot, frame %d)"
+              % (turn.max(), ("left", "right")[worst[1]], frames[worst[0] + 1]))
+        support.check(turn.max() <= args.foot_turn_deg,
+                      "the %s foot turns %.1f deg from frame %d to %d (bound %.0f)"
+                      % (("left", "right")[worst[1]], turn.max(), frames[worst[0]],
+                         frames[worst[0] + 1], args.foot_turn_deg))
         walk = frames < frames[0] + demo_scene.FIRST_WALK_END * fps
         _, walk_skating = contacts_and_skating(feet[walk], fps)
         print("skating over the first walk: %.1f cm/s" % walk_skating)

@@ -269,6 +269,33 @@ TEST(FollowFootsteps, PutsTheFeetOnThePlanAndKeepsTheCom) {
   EXPECT_NEAR(m.steps_per_m, StepsPerMetre(1.2), 0.25 * StepsPerMetre(1.2));
 }
 
+// A foot turns as a foot does: at most 20 degrees from one frame to the next
+// (600 degrees a second at 30 fps; the demo bake's feet: 12.5 at most), at
+// walking speeds and COM heights from standing. A leading foot out
+// of reach once rose onto its toes and snapped to 75 degrees in one frame,
+// pointing at the floor until it landed.
+TEST(FollowFootsteps, FeetTurnSmoothlyWhenTheStepOutreachesTheLeg) {
+  const RigSkeleton skeleton = DefaultRigSkeleton();
+  for (double speed : {1.2, 1.5, 1.8}) {
+    for (double dz : {0.0, 0.03}) {
+      const Planned p = PlanAndFollow(StraightPath(skeleton, speed, 1, 5, dz));
+      double worst = 0;
+      int worst_frame = 0;
+      RigGlobalPose before = ForwardKinematics(skeleton, p.clip.poses[0]), now;
+      for (int f = 1; f < p.clip.frame_count(); ++f) {
+        ForwardKinematics(skeleton, p.clip.poses[f], &now);
+        for (int foot : {kLeftFoot, kRightFoot}) {
+          const double turn = now.rotations[foot].angularDistance(before.rotations[foot]);
+          if (turn > worst) worst = turn, worst_frame = f;
+        }
+        std::swap(before, now);
+      }
+      EXPECT_LT(worst * 180 / M_PI, 20.0)
+          << speed << " m/s, COM " << dz << " m above standing: frame " << worst_frame;
+    }
+  }
+}
+
 TEST(FollowFootsteps, RisesOntoTheToesThenCountsFramesItCannotReach) {
   const RigSkeleton skeleton = DefaultRigSkeleton();
   // Standing with the COM 8 cm above the bent-kneed stance (3 cm above the

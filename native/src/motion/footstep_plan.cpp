@@ -331,34 +331,75 @@ FootstepPlan PlanFootsteps(const std::vector<Eigen::Vector3d>& com,
 
 namespace {
 
+// How far ahead of the hip (a fraction of the leg's reach) a swinging foot no
+// longer rises onto its toes.
+constexpr double kLeadingFootFade = 0.2;
+
 // Rises onto the toes: when `ankle` is out of the leg's reach from `hip`, the
 // foot pitches about its toe end (kept where it is) until the ankle is
-// within reach or the foot stands at 75 degrees.
+// within reach, or as far as brings the ankle nearest the hip (75 degrees at
+// most). Returns how far the ankle is still out of reach.
+//
+// A planted foot rises wherever rising brings its ankle nearer (a trailing
+// foot pushing off, a body keyed too high, a long step landing). A swinging
+// foot rises only under or behind the hip (lifting into its swing): the
+// steepest pitch allowed falls from 75 degrees with the ankle under the hip
+// to none with it a fifth of the reach ahead, so that a foot reaching
+// forward to land stays as the plan turns it, and one passing under the hip
+// turns continuously. (Before, a leading swing foot out of reach rose too,
+// and the pitch jumped to 75 degrees in one frame wherever no pitch brought
+// it within reach: the foot pointed at the floor until it landed.)
 double RiseOntoToes(const Eigen::Vector3d& hip, double reach, const Eigen::Vector3d& toe_local,
-                    Eigen::Vector3d* ankle, Eigen::Quaterniond* rotation) {
-  if ((*ankle - hip).norm() <= reach) return 0;
+                    bool planted, Eigen::Vector3d* ankle, Eigen::Quaterniond* rotation) {
+  const double flat_excess = (*ankle - hip).norm() - reach;
+  if (flat_excess <= 0) return 0;
   const Eigen::Vector3d flat_ankle = *ankle;
   const Eigen::Quaterniond flat_rotation = *rotation;
   const Eigen::Vector3d toe = flat_ankle + flat_rotation * toe_local;
   Eigen::Vector3d forward = toe - flat_ankle;
   forward.z() = 0;
   if (forward.norm() < 1e-6) return 0;
+  forward.normalize();
   // Rotating about this axis lifts the ankle, which is behind the toe.
   const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ().cross(forward).normalized();
-  // The smallest pitch (bisection, continuous so that the COM rounds below
-  // converge) that brings the ankle within reach; 75 degrees at most.
   auto ankle_at = [&](double angle) {
     return Eigen::Vector3d(toe + Eigen::AngleAxisd(angle, axis) * (flat_ankle - toe));
   };
+  auto distance_at = [&](double angle) { return (ankle_at(angle) - hip).norm(); };
   // Only where rising brings the ankle nearer the hip (a trailing foot, or
-  // one under a COM keyed too high); a foot out in front lands on its heel.
-  if ((ankle_at(5 * M_PI / 180) - hip).norm() >= (flat_ankle - hip).norm()) return 0;
-  double low = 0, high = 75 * M_PI / 180;
-  const double excess = (ankle_at(high) - hip).norm() - reach;
+  // one under a COM keyed too high); a foot far out in front lands on its
+  // heel.
+  if (distance_at(5 * M_PI / 180) >= flat_excess + reach) return 0;
+  double steepest = 75 * M_PI / 180;
+  if (!planted) {
+    Eigen::Vector3d from_hip = flat_ankle - hip;
+    from_hip.z() = 0;
+    steepest *= std::clamp(1.0 - from_hip.dot(forward) / (kLeadingFootFade * reach), 0.0, 1.0);
+    if (steepest <= 0) return flat_excess;
+  }
+  // The ankle turns on a circle about the toe, so its distance from the hip
+  // falls to one least pitch and rises after it: no steeper than that one
+  // (ternary search), which keeps the pitch continuous where no pitch
+  // reaches.
+  double low = 0, high = steepest;
+  for (int i = 0; i < 40; ++i) {
+    const double a = low + (high - low) / 3, b = high - (high - low) / 3;
+    if (distance_at(a) <= distance_at(b)) {
+      high = b;
+    } else {
+      low = a;
+    }
+  }
+  const double nearest = 0.5 * (low + high);
+  // The smallest pitch up to it (bisection, continuous so that the COM
+  // rounds below converge) that brings the ankle within reach.
+  low = 0;
+  high = nearest;
+  const double excess = distance_at(high) - reach;
   if (excess <= 0) {
     for (int i = 0; i < 24; ++i) {
       const double mid = 0.5 * (low + high);
-      ((ankle_at(mid) - hip).norm() <= reach ? high : low) = mid;
+      (distance_at(mid) <= reach ? high : low) = mid;
     }
   }
   *ankle = ankle_at(high);
@@ -409,7 +450,7 @@ FootstepStats FollowFootsteps(const FootstepPlan& plan, RigClip* clip) {
           const Eigen::Vector3d toe_local =
               g.rotations[foot].conjugate() * (g.tail_positions[foot] - g.joint_positions[foot]);
           beyond[side] = RiseOntoToes(g.joint_positions[upleg], Reach(skeleton, upleg), toe_local,
-                                      &ankle[side], &rotation[side]);
+                                      plan.planted[f][side], &ankle[side], &rotation[side]);
         }
         // Both feet beyond their toes' reach: the body is in the air (a
         // jump, a COM keyed far too high). Over 2 cm more of height the legs

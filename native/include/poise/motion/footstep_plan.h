@@ -29,8 +29,11 @@
 // FollowFootsteps then moves each leg onto its target with two-bone IK
 // (leg_ik.h) while the root keeps the COM where it was (the COM path stays a
 // hard constraint). A foot whose target the leg cannot reach (the COM keyed
-// above the legs' reach) first rises onto its toes, the toe end kept on the
-// foothold, then hangs as low as it can; those frames are counted.
+// above the legs' reach, a long stride) first rises onto its toes, the toe
+// end kept on the foothold, no further than brings the ankle nearest the
+// hip, then hangs as low as it can; planted frames left off the floor are
+// counted. A swinging foot rises only under or behind the hip: one out in
+// front reaches forward, turned as the plan turns it.
 //
 // Units: metres, seconds, Blender's Z-up world, 30 fps.
 #pragma once
