@@ -40,6 +40,14 @@ def add_target_bounds(parser):
     parser.add_argument("--limbs-cm", type=float, default=2.0)
     parser.add_argument("--skate-margin-cm-s", type=float, default=2.0)
     parser.add_argument("--com-cm", type=float, default=3.0)
+    # The measures with anatomy left out for the whole body
+    # (target_measures.turned_as_rig; the COM about its standing offset):
+    # every mapped bone of the torso and arms, and of the legs too with
+    # --no-replant, turns as its rig joint to this many degrees at most
+    # (measured: 0.05 at most, on every target), and the COM moves as the
+    # scaled path does to the 3 cm (measured: 1.3-2.7 at most).
+    parser.add_argument("--turned-deg", type=float, default=0.5)
+    parser.add_argument("--com-moving-cm", type=float, default=3.0)
     # A flip (a quaternion's sign or an Euler angle wrapping, a bone turning
     # the long way round) turns a bone tens of degrees more than its rig joint
     # in one frame. Turns otherwise equal the rig joint's (to 0.1 degree), but

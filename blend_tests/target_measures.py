@@ -209,8 +209,43 @@ def limbs_on_rig(heads, rig_heads, rig):
     return np.stack(errors, axis=1) * 100
 
 
+def _multiply(a, b):
+    """Hamilton products of quaternions (..., 4), (w, x, y, z) as Blender's."""
+    aw, ax, ay, az = np.moveaxis(a, -1, 0)
+    bw, bx, by, bz = np.moveaxis(b, -1, 0)
+    return np.stack([aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw], axis=-1)
+
+
+def _inverse(q):
+    return q * np.array([1.0, -1.0, -1.0, -1.0])
+
+
+# The joints whose bones the re-planting IK turns otherwise than the rig's.
+LEG_JOINTS = [rig_math.JOINTS.index(side + j) for side in ("Left", "Right")
+              for j in ("UpLeg", "Leg", "Foot")]
+
+
+def turned_as_rig(rotations, rig_rotations):
+    """(N, 15) degrees: how far each mapped bone's world rotation has drifted,
+    since the first frame, from its rig joint's. The transfer gives a mapped
+    bone W = G * A * R (target_binding.h: G the rig joint's world rotation, A
+    and R constant), so G^-1 * W stays what it is at the first frame however
+    both bodies are proportioned and rolled: this is the measure of the
+    transfer itself, the torso's included, with anatomy left out (a bone
+    mapped to a joint follows that joint's turns, wherever its head sits).
+    What shows is a bone that turns otherwise: a wrong roll or rotation mode,
+    a locked channel, a constraint, an Euler flip, and the legs' re-planting
+    IK."""
+    relative = _multiply(_inverse(rig_rotations), rotations)
+    drift = _multiply(_inverse(relative[:1]), relative)
+    return np.degrees(2 * np.arccos(np.clip(np.abs(drift[..., 0]), 0.0, 1.0)))
+
+
 def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=None,
-                 label=None, centred=False):
+                 label=None, centred=False, turn_joints=None):
     """Prints and checks the measures of one target bake (`result` from
     target_bake.bake, at scene `frames`); returns them. `joints` and `tails`
     (a map of the target's bones) say which bones to measure: by default the
@@ -222,7 +257,12 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
     other), for a target of other proportions than the rig's (a generated
     or captured skeleton, hips and shoulders placed otherwise), whose joints
     are a few centimetres off the rig's even at rest; where the body goes is
-    asserted by the COM bound. Both figures are returned."""
+    asserted by the COM bound. Both figures are returned.
+
+    `turn_joints` (a map, default `joints`): the bones whose turns are
+    compared with the rig joints' (turned_as_rig), for a control rig whose
+    deform bones share a limb's twist out along it (Rigify's: its FK controls
+    and ORG bones follow the rig, its DEF upper arms do not)."""
     info = result["target"]
     joints = info["joints"] if joints is None else joints
     tails = info["tails"] if tails is None else tails
@@ -250,6 +290,15 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
     limb_worst = np.unravel_index(limb_error.argmax(), limb_error.shape)
     limb_points = [rig_math.JOINTS[joint] for limb in LIMBS for joint in limb[1:]]
 
+    turning = rotations if turn_joints is None else \
+        joint_tracks(target, halves, turn_joints, tails)[2][::2]
+    drift = turned_as_rig(turning, rig_half_rotations[::2])
+    # The legs' bones are turned by the re-planting IK, so they are held to
+    # the figure only when the feet are not re-planted.
+    unplanted = [k for k in range(len(rig_math.JOINTS))
+                 if args.no_replant or k not in LEG_JOINTS]
+    drift_worst = np.unravel_index(drift[:, unplanted].argmax(), drift[:, unplanted].shape)
+
     turn = np.abs(turn_degrees(half_rotations) - turn_degrees(rig_half_rotations))
     turn_worst = np.unravel_index(turn.argmax(), turn.shape)
 
@@ -261,7 +310,23 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
 
     target_path = action_io.sample_world_location(bpy.context.scene, empty, frames)
     path = from_rig_size(rig_space(target_path), rig, info)
-    com_error = np.linalg.norm(com(heads, ends) - path, axis=1) * 100
+    offset = com(heads, ends) - path
+    com_error = np.linalg.norm(offset, axis=1) * 100
+    # The same with the COM's offset from the path at the first frame (the
+    # bake starts standing) taken away, turned as the rig's hips turn about
+    # the vertical: where each body's COM sits in it, which the rig's masses
+    # on the target's segments put a few cm off for another anatomy, is left
+    # out; what shows is a COM that moves otherwise than the keyed path.
+    sides = rig_heads[:, rig_math.JOINTS.index("LeftUpLeg")] - \
+        rig_heads[:, rig_math.JOINTS.index("RightUpLeg")]
+    yaw = np.arctan2(sides[:, 1], sides[:, 0])
+    turn_back = yaw - yaw[0]
+    cos, sin = np.cos(turn_back), np.sin(turn_back)
+    standing = offset[0]
+    expected = np.stack([cos * standing[0] - sin * standing[1],
+                         sin * standing[0] + cos * standing[1],
+                         np.full_like(cos, standing[2])], axis=1)
+    com_moving_error = np.linalg.norm(offset - expected, axis=1) * 100
 
     expected_scale = leg_length(target, joints) / leg_length(rig, {j: j for j in joints})
     names = list(rig_math.JOINTS)
@@ -276,11 +341,19 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
         "arms_mean_cm": float(limb_error[:, ARM_POINTS].mean()),
         "legs_mean_cm": float(limb_error[:, LEG_POINTS].mean()),
         "limbs_worst": "%s frame %d" % (limb_points[limb_worst[1]], frames[limb_worst[0]]),
+        "turned_as_rig_deg": float(drift[:, unplanted].mean()),
+        "turned_as_rig_max_deg": float(drift[:, unplanted].max()),
+        "turned_as_rig_legs_deg": float(drift[:, LEG_JOINTS].mean()),
+        "turned_as_rig_per_joint_deg": {j: float(drift[:, k].mean()) for k, j in enumerate(names)},
+        "turned_worst": "%s frame %d" % (names[unplanted[drift_worst[1]]],
+                                         frames[drift_worst[0]]),
         "turn_diff_max_deg": float(turn.max()),
         "turn_worst": "%s frame %.1f" % (names[turn_worst[1]], halves[turn_worst[0]]),
         "turn_max_deg": float(turn_degrees(rotations).max()),
         "skating_cm_s": target_skate, "rig_skating_cm_s": rig_skate,
         "com_mean_cm": float(com_error.mean()), "com_max_cm": float(com_error.max()),
+        "com_moving_mean_cm": float(com_moving_error.mean()),
+        "com_moving_max_cm": float(com_moving_error.max()),
         "scale": info["scale"], "expected_scale": expected_scale,
         "root_motion": info["root_motion"], "keyed": info["keyed"],
         "replanted_frames": info["corrected_frames"],
@@ -290,6 +363,13 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
           "joints, mean (arms %.2f, legs %.2f), %.2f max (%s)"
           % (label, figures["limbs_mean_cm"], figures["arms_mean_cm"], figures["legs_mean_cm"],
              figures["limbs_max_cm"], figures["limbs_worst"]))
+    print("%s: bones turned as their rig joints: %.2f deg drift, mean (%s), %.2f "
+          "max; legs %.2f; worst %s. COM about its standing offset: %.2f cm mean, %.2f max"
+          % (label, figures["turned_as_rig_deg"],
+             "every joint" if args.no_replant else "torso and arms",
+             figures["turned_as_rig_max_deg"],
+             figures["turned_as_rig_legs_deg"], figures["turned_worst"],
+             figures["com_moving_mean_cm"], figures["com_moving_max_cm"]))
     print("%s (%s): joints %.2f cm mean%s, %.2f max (%s); turns within %.2f deg of the rig's "
           "(%s; largest turn %.1f deg/frame); skating %.2f cm/s (rig %.2f); COM %.2f cm mean, "
           "%.2f max; scale %.4f; root motion %s; %d bones keyed; feet re-planted on %d frames, "
@@ -318,6 +398,15 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
                   "from the rig's joints on average (bound %.1f; worst %s)"
                   % (label, limbs, figures[limbs + "_mean_cm"], args.limbs_cm,
                      figures["limbs_worst"]))
+    support.check(figures["turned_as_rig_max_deg"] <= args.turned_deg,
+                  "%s: a mapped bone's turns part from its rig joint's by %.2f deg (%s; bound "
+                  "%.2f; %s): it is not turned as the rig joint is"
+                  % (label, figures["turned_as_rig_max_deg"], figures["turned_worst"],
+                     args.turned_deg, "every joint" if args.no_replant else "torso and arms"))
+    support.check(figures["com_moving_max_cm"] <= args.com_moving_cm,
+                  "%s: the COM, its standing offset from the path taken away, is %.2f cm from "
+                  "the scaled path (bound %.1f): it moves otherwise than the keyed path"
+                  % (label, figures["com_moving_max_cm"], args.com_moving_cm))
     support.check(figures["turn_diff_max_deg"] <= args.turn_deg,
                   "%s: a bone turns %.1f deg more or less than its rig joint in one frame (%s): "
                   "a flip" % (label, figures["turn_diff_max_deg"], figures["turn_worst"]))

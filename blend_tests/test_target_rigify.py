@@ -117,7 +117,7 @@ def rigify_measure_map(obj):
     return joints, tails
 
 
-def bake(args, rig, empty, target, label, measured=None, snap_ik=None):
+def bake(args, rig, empty, target, label, measured=None, snap_ik=None, turn_joints=None):
     """Bakes onto `target` (its map detected), checks its rest pose is
     untouched and its keys, and measures `measured` (a map of its bones;
     default the keyed ones)."""
@@ -138,7 +138,7 @@ def bake(args, rig, empty, target, label, measured=None, snap_ik=None):
     tm.check_keys(target, info["action"], frames, modes_before)
     joints, tails = measured if measured is not None else (None, None)
     figures = tm.measure_bake(args, rig, empty, target, result, frames, joints, tails,
-                              label=label, centred=True)
+                              label=label, centred=True, turn_joints=turn_joints)
     print("  per joint (cm): " + ", ".join(
         "%s %.1f" % item for item in figures["joints_per_joint_cm"].items()))
     return result, figures
@@ -252,8 +252,14 @@ def main():
         if args.only not in ("", case):
             continue
         label = "Rigify FK, IK %s" % ("snapped" if snap else "left alone")
-        result, f = bake(args, rig, empty, generated, label, rigify_measure_map(generated),
-                         snap_ik=snap)
+        # The turns are compared on the ORG bones, which copy the FK
+        # controls: the DEF upper arms take their twist from Rigify's
+        # deform chain (its tweak bones and Stretch To), 2.7-3.5 degrees
+        # (mean) off the controls' where the DEF-only copy above reads 0.00.
+        joints, tails = rigify_measure_map(generated)
+        org = {j: "ORG-" + b[len("DEF-"):] for j, b in joints.items()}
+        result, f = bake(args, rig, empty, generated, label, (joints, tails),
+                         snap_ik=snap, turn_joints=org)
         support.check(result["target"]["map_source"] == "preset 'Rigify FK controls'",
                       "%s: map from %s" % (label, result["target"]["map_source"]))
         for bone in ("upper_arm_parent.L", "thigh_parent.R"):
