@@ -45,7 +45,7 @@ def add_target_bounds(parser):
     # every mapped bone of the torso and arms, and of the legs too with
     # --no-replant, turns as its rig joint to this many degrees at most
     # (measured: 0.05 at most, on every target), and the COM moves as the
-    # scaled path does to the 3 cm (measured: 1.3-2.7 at most).
+    # scaled path does to the 3 cm (measured: 1.2-2.7 at most).
     parser.add_argument("--turned-deg", type=float, default=0.5)
     parser.add_argument("--com-moving-cm", type=float, default=3.0)
     # A flip (a quaternion's sign or an Euler angle wrapping, a bone turning
