@@ -205,6 +205,7 @@ py::dict GaitDict(const GaitMeasures& g) {
   d["foot_motion_cm_s"] = g.foot_motion_cm_s;
   d["moving_frames"] = g.moving_frames;
   d["both_feet_up_moving_fraction"] = g.both_feet_up_moving_fraction;
+  d["foot_turn_max_deg"] = g.foot_turn_max_deg;
   d["heading_change_deg"] = g.heading_change_deg;
   return d;
 }

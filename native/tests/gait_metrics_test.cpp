@@ -144,6 +144,23 @@ TEST(GaitMeasures, StandingStillHasNoFootMotionAndNoHeadingChange) {
   EXPECT_NEAR(MeasureGait(turning).heading_change_deg, 59, 1e-6);
 }
 
+// A foot's largest turn from one frame to the next, in world space: the
+// whole body turning 1 degree a frame turns both feet 1 degree a frame; one
+// foot flexed 30 degrees on one frame (and back on the next) reads 30.
+TEST(GaitMeasures, FootTurnIsTheLargestWorldTurnOfAFootBetweenFrames) {
+  EXPECT_NEAR(MeasureGait(Glide(0.0, 60)).foot_turn_max_deg, 0, 1e-9);
+  RigClip turning = Glide(0.0, 60);
+  for (int f = 0; f < 60; ++f) {
+    turning.poses[f].local_rotations[kHips] =
+        Eigen::Quaterniond(Eigen::AngleAxisd(f * M_PI / 180, Eigen::Vector3d::UnitZ()));
+  }
+  EXPECT_NEAR(MeasureGait(turning).foot_turn_max_deg, 1, 1e-6);
+  RigClip snap = Glide(0.0, 60);
+  snap.poses[20].local_rotations[kRightFoot] =
+      Eigen::Quaterniond(Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitX()));
+  EXPECT_NEAR(MeasureGait(snap).foot_turn_max_deg, 30, 1e-6);
+}
+
 // FootSkatingCmS on points whose figure is known by hand (MeasureGait's
 // skating is this function of the rig's feet, tested above on built walks):
 // the left foot slides on the floor at 1.2 m/s, ankle 8 cm up and toe tip on

@@ -333,6 +333,7 @@ std::string EnvelopeJson(const std::vector<EnvelopeScore>& scores) {
                          {"swing_clearance_cm", JsonNumber(w.gait.swing_clearance_cm)},
                          {"first_step_s", JsonNumber(w.gait.first_step_s)},
                          {"lowest_foot_cm", w.gait.lowest_foot_cm},
+                         {"foot_turn_max_deg", w.gait.foot_turn_max_deg},
                          {"moving_frames", w.moving_frames},
                          {"both_feet_up_fraction", w.airborne_fraction},
                          {"com_mean_cm", w.com_mean_cm},

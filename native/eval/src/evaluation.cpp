@@ -361,7 +361,8 @@ nlohmann::json GaitJson(const GaitMeasures& g) {
           {"first_step_s", JsonNumber(g.first_step_s)},
           {"foot_motion_cm_s", g.foot_motion_cm_s},
           {"heading_change_deg", g.heading_change_deg},
-          {"lowest_foot_cm", g.lowest_foot_cm}};
+          {"lowest_foot_cm", g.lowest_foot_cm},
+          {"foot_turn_max_deg", g.foot_turn_max_deg}};
 }
 
 }  // namespace

@@ -258,6 +258,7 @@ std::string PathScoresJson(const std::vector<PathScore>& scores) {
                    {"heading_change_deg", s.gait.heading_change_deg},
                    {"heading_error_deg", JsonNumber(s.heading_error_deg)},
                    {"lowest_foot_cm", s.gait.lowest_foot_cm},
+                   {"foot_turn_max_deg", s.gait.foot_turn_max_deg},
                    {"com_mean_cm", s.com_mean_cm},
                    {"com_max_cm", s.com_max_cm},
                    {"com_low_mean_cm", s.com_low_mean_cm},

@@ -136,6 +136,10 @@ GaitMeasures MeasureGait(const RigClip& clip, const std::vector<RigGlobalPose>& 
         if (lift >= earliest && (first_lift < 0 || lift < first_lift)) first_lift = lift;
       }
       if (swinging) swing_top = std::max(swing_top, height);
+      if (f + 1 < n) {
+        const double turn = g[f + 1].rotations[foot].angularDistance(g[f].rotations[foot]);
+        m.foot_turn_max_deg = std::max(m.foot_turn_max_deg, turn * 180 / M_PI);
+      }
     }
   }
   std::vector<std::array<GaitFootPoints, 2>> feet(n);

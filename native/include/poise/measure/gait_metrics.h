@@ -54,6 +54,10 @@ struct GaitMeasures {
   double both_feet_up_moving_fraction = 0;
   double foot_motion_cm_s = 0;    // mean horizontal foot point speed, all frames, both feet
   double heading_change_deg = 0;  // largest Hips heading change from the first frame
+  // The most either foot's world rotation turns from one frame to the next
+  // (degrees): a foot snapping to a pose shows here (20 a frame is 600
+  // degrees a second).
+  double foot_turn_max_deg = 0;
   static constexpr double kMovingSpeed = 0.15;  // m/s
 };
 
