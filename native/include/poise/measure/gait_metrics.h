@@ -16,7 +16,9 @@
 //    previous frame is not one) divided by the metres the COM travels
 //    horizontally;
 //  - swing clearance: per step, the highest foot point between lift-off (the
-//    last contact frame) and the next touch-down; the median over steps.
+//    last contact frame) and the next touch-down; the median over steps;
+//  - foot turn: the largest angle either foot's world rotation turns from
+//    one frame to the next (degrees).
 // All lengths in metres in, figures in the units their names say.
 #pragma once
 
