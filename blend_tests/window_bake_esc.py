@@ -30,9 +30,7 @@ STATE = {}
 
 
 def invoke_bake(duration):
-    win = bpy.context.window_manager.windows[0]
-    area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
-    with bpy.context.temp_override(window=win, area=area):
+    with window.view3d_override():
         armature, empty = demo_scene.build(bpy.context, fps=30, duration=duration,
                                            model_path=STATE["model"])
         bpy.context.view_layer.objects.active = empty

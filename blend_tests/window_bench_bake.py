@@ -35,15 +35,9 @@ STATE = {"runs": {"exec": [], "modal": []}, "walls": {"exec": [], "modal": []}}
 SETTLE_SECONDS = 1.0
 
 
-def override():
-    win = bpy.context.window_manager.windows[0]
-    area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
-    return bpy.context.temp_override(window=win, area=area)
-
-
 def setup():
     frames = STATE["frames"]
-    with override():
+    with window.view3d_override():
         armature, empty = demo_scene.build(bpy.context, fps=30, duration=(frames - 1) / 30.0,
                                            model_path=STATE["model"])
         demo_scene.key_wander(empty, bpy.context.scene.frame_start, frames)
@@ -77,7 +71,7 @@ def next_run():
     STATE["draws_at_start"] = STATE["draws"]
     STATE["kind"], STATE["before"] = kind, STATE["armature"].poise.bake_action
     STATE["t0"] = time.perf_counter()
-    with override():
+    with window.view3d_override():
         if kind == "exec":
             result = bpy.ops.poise.bake('EXEC_DEFAULT')
         else:

@@ -1,5 +1,6 @@
 """What the windowed tests (window_*.py, under xvfb-run with
---enable-event-simulate) share: failing from inside a timer, pressing Esc,
+--enable-event-simulate) share: failing from inside a timer, the 3D view's
+context, pressing Esc,
 starting the test once the window is up, and the state of an armature that
 a cancelled bake must leave as it was.
 
@@ -16,6 +17,14 @@ import poise_test_support as support
 def fail(message):
     print("FAIL: %s" % message, flush=True)
     os._exit(1)
+
+
+def view3d_override():
+    """A context override for the first window's 3D view (what the panel's
+    buttons run in)."""
+    win = bpy.context.window_manager.windows[0]
+    area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
+    return bpy.context.temp_override(window=win, area=area)
 
 
 def press_esc():

@@ -29,7 +29,6 @@ sys.path.insert(0, os.path.join(support.REPO, "scripts"))
 import demo_scene  # noqa: E402
 
 STATE = {}
-SOLVING_SUFFIX = ".poise_solving"  # the action a fitting pass keys the target with
 
 
 def scene_state():
@@ -50,9 +49,7 @@ def keys_of(obj):
 
 
 def build():
-    win = bpy.context.window_manager.windows[0]
-    area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
-    with bpy.context.temp_override(window=win, area=area):
+    with window.view3d_override():
         # The demo path's first 3 s (91 frames): the fit takes long enough to
         # press Esc during it, the test little of CI's time.
         rig, empty = demo_scene.build(bpy.context, fps=30, duration=3.0,
@@ -68,9 +65,7 @@ def build():
 
 
 def invoke_bake():
-    win = bpy.context.window_manager.windows[0]
-    area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
-    with bpy.context.temp_override(window=win, area=area):
+    with window.view3d_override():
         bpy.context.view_layer.objects.active = bpy.data.objects[STATE["empty"]]
         result = bpy.ops.poise.bake('INVOKE_DEFAULT')
     if result != {'RUNNING_MODAL'}:
@@ -79,7 +74,9 @@ def invoke_bake():
 
 
 def fitting():
-    return any(name.endswith(SOLVING_SUFFIX) for name in bpy.data.actions.keys())
+    """Whether a fitting pass's action exists (target_bake.SOLVING_SUFFIX)."""
+    from poise import target_bake
+    return any(name.endswith(target_bake.SOLVING_SUFFIX) for name in bpy.data.actions.keys())
 
 
 def wait_for_fitting():
@@ -143,7 +140,7 @@ def check_finished():
         if not np.array_equal(modal[channel], points):
             fail("%s[%d]: the modal bake's keys differ from the blocking bake's by up to %g"
                  % (channel[0], channel[1], np.abs(modal[channel] - points).max()))
-    if any(name.endswith(SOLVING_SUFFIX) for name in bpy.data.actions.keys()):
+    if fitting():
         fail("a fitting pass's action was left behind")
     print("OK: Esc while fitting a control rig left the scene unchanged; the modal bake "
           "(%.1f s) keyed %d channels exactly as the blocking bake (%.1f s)"

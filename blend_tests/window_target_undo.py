@@ -33,9 +33,7 @@ def target_state():
 
 
 def invoke_bake(duration):
-    win = bpy.context.window_manager.windows[0]
-    area = next(a for a in win.screen.areas if a.type == 'VIEW_3D')
-    with bpy.context.temp_override(window=win, area=area):
+    with window.view3d_override():
         rig, empty = demo_scene.build(bpy.context, fps=30, duration=duration,
                                       model_path=STATE["model"])
         target = target_rigs.mixamo_apose(bpy.context, rig)

@@ -235,6 +235,8 @@ EVALUATION_TOLERANCE = 1e-5
 CONFIRMATION_STRIDE = 8
 # Frames evaluated between two steps of solve_steps (about 0.1 s on Rigify).
 STEP_FRAMES = 10
+# The action a fitting pass keys the target with while Blender evaluates it.
+SOLVING_SUFFIX = ".poise_solving"
 
 
 def _solve_evaluated(context, plan, frames, motion, rig_matrix, headings, keys):
@@ -262,7 +264,7 @@ def _solve_evaluated(context, plan, frames, motion, rig_matrix, headings, keys):
     evaluated = 0
     for _ in range(EVALUATION_PASSES):
         rows = sample if confirming else np.arange(len(frames))
-        action = target_pose.write_action(obj, obj.name + ".poise_solving", frames, keys,
+        action = target_pose.write_action(obj, obj.name + SOLVING_SUFFIX, frames, keys,
                                           plan.switches)
         try:
             parents = yield from _evaluated_parents(context, obj, action, frames[rows],
