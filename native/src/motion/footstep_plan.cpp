@@ -377,24 +377,20 @@ double RiseOntoToes(const Eigen::Vector3d& hip, double reach, const Eigen::Vecto
     steepest *= std::clamp(1.0 - from_hip.dot(forward) / (kLeadingFootFade * reach), 0.0, 1.0);
     if (steepest <= 0) return flat_excess;
   }
-  // The ankle turns on a circle about the toe, so its distance from the hip
-  // falls to one least pitch and rises after it: no steeper than that one
-  // (ternary search), which keeps the pitch continuous where no pitch
+  // The ankle turns on a circle about the toe, so its squared distance from
+  // the hip is c - 2 h.v(pitch) (h the hip and v the ankle from the toe): least
+  // at the pitch atan2(h.(axis x v), h.v), v taken square to the axis. No
+  // steeper than that one, which keeps the pitch continuous where no pitch
   // reaches.
-  double low = 0, high = steepest;
-  for (int i = 0; i < 40; ++i) {
-    const double a = low + (high - low) / 3, b = high - (high - low) / 3;
-    if (distance_at(a) <= distance_at(b)) {
-      high = b;
-    } else {
-      low = a;
-    }
-  }
-  const double nearest = 0.5 * (low + high);
+  const Eigen::Vector3d from_toe = hip - toe;
+  Eigen::Vector3d ankle_from_toe = flat_ankle - toe;
+  ankle_from_toe -= ankle_from_toe.dot(axis) * axis;
+  const double nearest =
+      std::clamp(std::atan2(from_toe.dot(axis.cross(ankle_from_toe)), from_toe.dot(ankle_from_toe)),
+                 0.0, steepest);
   // The smallest pitch up to it (bisection, continuous so that the COM
   // rounds below converge) that brings the ankle within reach.
-  low = 0;
-  high = nearest;
+  double low = 0, high = nearest;
   const double excess = distance_at(high) - reach;
   if (excess <= 0) {
     for (int i = 0; i < 24; ++i) {
