@@ -291,7 +291,7 @@ def measure_bake(args, rig, empty, target, result, frames, joints=None, tails=No
     limb_points = [rig_math.JOINTS[joint] for limb in LIMBS for joint in limb[1:]]
 
     turning = rotations if turn_joints is None else \
-        joint_tracks(target, halves, turn_joints, tails)[2][::2]
+        joint_tracks(target, frames, turn_joints, tails)[2]
     drift = turned_as_rig(turning, rig_half_rotations[::2])
     # The legs' bones are turned by the re-planting IK, so they are held to
     # the figure only when the feet are not re-planted.

@@ -1,9 +1,12 @@
 """Where the feet turn fastest in a bake: bakes a path of the suite
-(native/paths/suite.json) onto the Poise rig in Blender and prints, for each
-foot, the frames where its world rotation turns most from one frame to the
-next, with the foot's pitch and heading (ankle to toe) on both frames, the
-ankle's height and both contact F-curves. For finding the frames behind the
-gait measures' foot_turn_max_deg (docs/results.md, "How fast the feet turn").
+(native/paths/suite.json), or the demo scene with --path demo, onto the Poise
+rig in Blender and prints, for each foot, the most it turns in a frame, its
+pitch range (ankle to toe, degrees above the horizontal) and how many frames
+it points more than 60 degrees down, then the frames where its world rotation
+turns most from one frame to the next, with the foot's pitch and heading on
+both frames, the ankle's height and both contact F-curves. For finding the
+frames behind the gait measures' foot_turn_max_deg (docs/results.md, "A
+swinging foot no longer snaps onto its toes", "How fast the feet turn").
 
     blender -b --factory-startup --python scripts/foot_turns.py -- \\
         --model models/poise_default.pmdl --addon-dir addon --path walk_1.6 [--worst 4]
@@ -31,7 +34,8 @@ def pitch_and_heading(direction):
 
 def main():
     def extra(parser):
-        parser.add_argument("--path", default="walk_1.6", help="a path of the suite, by name")
+        parser.add_argument("--path", default="walk_1.6",
+                            help="a path of the suite, by name, or 'demo' (the demo scene)")
         parser.add_argument("--worst", type=int, default=4, help="frames to print per foot")
     args = support.parse_args(extra)
     support.enable_addon(args)
@@ -39,7 +43,11 @@ def main():
     import target_measures
     from poise import rig_math
     context = bpy.context
-    rig, empty = demo_scene.build_suite_path(context, args.path, fps=30, model_path=args.model)
+    if args.path == "demo":
+        rig, empty = demo_scene.build(context, fps=30, model_path=args.model)
+    else:
+        rig, empty = demo_scene.build_suite_path(context, args.path, fps=30,
+                                                 model_path=args.model)
     context.view_layer.objects.active = empty
     bpy.ops.poise.bake(model_path=args.model)
     scene = context.scene
@@ -56,6 +64,10 @@ def main():
     print("%s: %d frames; contacts shown as L/R planted, . in the air" % (args.path, len(frames)))
     for side in ("LeftFoot", "RightFoot"):
         k = rig_math.JOINTS.index(side)
+        pitch = np.array([pitch_and_heading(d)[0] for d in tails[:, k] - heads[:, k]])
+        print("%s: turns at most %.1f deg in a frame; pitch %.1f to %.1f deg; %d frames more "
+              "than 60 deg down" % (side, turn[:, k].max(), pitch.min(), pitch.max(),
+                                    (pitch < -60).sum()))
         for w in sorted(np.argsort(turn[:, k])[-args.worst:]):
             before = pitch_and_heading(tails[w, k] - heads[w, k])
             after = pitch_and_heading(tails[w + 1, k] - heads[w + 1, k])
